@@ -1,0 +1,79 @@
+cmake_minimum_required(VERSION 3.20)
+project(wiresim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra)
+
+option(WIRESIM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(WIRESIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(WIRESIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(WIRESIM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(WIRESIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(muparser REQUIRED)
+find_package(CLI11 QUIET)
+find_package(LAPACK REQUIRED)
+
+# The engine: knows no block by name.
+file(GLOB WIRESIM_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cc)
+add_library(wiresim_engine STATIC ${WIRESIM_ENGINE_SOURCES})
+target_include_directories(wiresim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wiresim_engine PUBLIC Eigen3::Eigen yaml-cpp muparser::muparser
+                      SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+                      SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+
+# The block library: an OBJECT library so that every file's static registration is linked in.
+# A new block is one file in blocks/; this glob picks it up.
+file(GLOB WIRESIM_BLOCK_SOURCES CONFIGURE_DEPENDS blocks/*.cc)
+add_library(wiresim_blocks OBJECT ${WIRESIM_BLOCK_SOURCES})
+target_link_libraries(wiresim_blocks PUBLIC wiresim_engine)
+
+# Analysis tools (linearization, LQR, transfer functions): engine-level numerics on LAPACK.
+file(GLOB WIRESIM_ANALYSIS_SOURCES CONFIGURE_DEPENDS tools/analysis/*.cc)
+add_library(wiresim_analysis STATIC ${WIRESIM_ANALYSIS_SOURCES})
+target_link_libraries(wiresim_analysis PUBLIC wiresim_engine LAPACK::LAPACK)
+
+file(GLOB WIRESIM_CLI_SOURCES CONFIGURE_DEPENDS tools/cli/*.cc)
+add_executable(wiresim ${WIRESIM_CLI_SOURCES})
+target_link_libraries(wiresim PRIVATE wiresim_blocks wiresim_engine wiresim_analysis)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(wiresim PRIVATE CLI11::CLI11)
+endif()
+
+if(WIRESIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  file(GLOB WIRESIM_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
+  add_executable(wiresim_tests ${WIRESIM_TEST_SOURCES} tests/test_util.cc)
+  target_link_libraries(wiresim_tests PRIVATE wiresim_blocks wiresim_engine wiresim_analysis
+                        GTest::gtest GTest::gtest_main)
+  target_compile_definitions(wiresim_tests PRIVATE
+    WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    WIRESIM_BINARY="$<TARGET_FILE:wiresim>")
+  add_dependencies(wiresim_tests wiresim)
+  gtest_discover_tests(wiresim_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+if(WIRESIM_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    file(GLOB WIRESIM_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cc)
+    foreach(src ${WIRESIM_BENCH_SOURCES})
+      get_filename_component(name ${src} NAME_WE)
+      add_executable(${name} ${src})
+      target_link_libraries(${name} PRIVATE wiresim_blocks wiresim_engine benchmark::benchmark)
+    endforeach()
+  endif()
+endif()

@@ -1,0 +1,224 @@
+// The block protocol: what every block of a diagram declares and computes.
+//
+// Modelled on FMI 2.0 Model Exchange and Simulink S-functions. A block declares its whole
+// interface in its constructor (ports, sample time, direct feedthrough per input) and, once the
+// compiler has fixed every port width, in Setup() (continuous states, zero-crossing functions).
+// During a run the engine calls, in the order the compiler sorted the blocks:
+//
+//   Start            once, at the start time: reset run state, write initial states
+//   CalcOutputs      every evaluation, major or minor: y = g(t, x, u, mode)
+//   CalcDerivatives  every evaluation of a block with states: x' = f(t, x, u, mode)
+//   CalcZeroCrossings  every evaluation of a block with ZC functions (the solver's root functions)
+//   UpdateModes      at every major step, just before CalcOutputs: modes follow the inputs
+//   HandleZeroCrossing  when the solver located a root of one of this block's functions
+//   OnSampleHit / UpdateDiscrete  discrete blocks, at their sample hits, before and after outputs
+//   CompleteMajorStep  after every accepted step and event (history for delays)
+//   NextTimeEvent    the next instant the solver must land on exactly
+//
+// Modes are frozen while the solver integrates: outputs and derivatives computed between major
+// steps use the mode of the last major step, so the right-hand side stays smooth and a
+// discontinuity happens only at a located event, where the engine re-initialises the solver.
+//
+// Everything that changes during a run lives in the block object and is reset by Start(), so a
+// compiled diagram can be run again.
+#pragma once
+
+#include <limits>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/diagnostics.h"
+
+namespace wiresim {
+
+inline constexpr int kInheritedWidth = -1;
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// When a block computes: its sample time.
+struct SampleTime {
+  enum class Kind {
+    kContinuous,  // every evaluation (depends on t or on continuous states)
+    kDiscrete,    // changes only at hits offset_sec + k * period_sec
+    kInherited,   // a function of its inputs: as fast as they are
+    kConstant,    // computed once, at the start
+  };
+  Kind kind = Kind::kInherited;
+  double period_sec = 0;
+  double offset_sec = 0;
+
+  static SampleTime Continuous() { return {Kind::kContinuous, 0, 0}; }
+  static SampleTime Inherited() { return {Kind::kInherited, 0, 0}; }
+  static SampleTime Constant() { return {Kind::kConstant, 0, 0}; }
+  // Throws ParamError(param) for a period that is not finite and positive, or an offset outside
+  // [0, period).
+  static SampleTime Discrete(double period_sec, double offset_sec, const std::string& param);
+  std::string ToString() const;  // "continuous", "discrete 0.1 s", "discrete 0.1 s offset 0.05 s"
+};
+
+struct InputPort {
+  std::string name;
+  int width = kInheritedWidth;
+  bool direct_feedthrough = true;  // does any output depend on this input at the same instant?
+  bool has_default = false;        // may be left unconnected
+  double default_value = 0;
+};
+
+struct OutputPort {
+  std::string name;
+  int width = kInheritedWidth;
+};
+
+struct RunState;  // engine-owned: time, state vector, flags (engine/run_state.h)
+
+// A block's view of the run, handed to every run-time call.
+class Context {
+ public:
+  double time() const;
+  // True at major steps (step completions and events); false while the solver evaluates.
+  bool is_major_step() const;
+  // True during the output pass of this block's own sample hit (discrete blocks only).
+  bool is_sample_hit() const;
+
+  std::span<const double> input(int i) const { return {inputs_[i], static_cast<size_t>(in_widths_[i])}; }
+  double input_scalar(int i) const { return inputs_[i][0]; }
+  std::span<double> output(int j) const { return {outputs_[j], static_cast<size_t>(out_widths_[j])}; }
+
+  // This block's continuous states.
+  std::span<const double> state() const;
+  // Writable states: only in Start() and HandleZeroCrossing() (the engine re-initialises the
+  // solver afterwards). Elsewhere this throws std::logic_error.
+  std::span<double> mutable_state() const;
+  // In CalcDerivatives: where the derivatives go.
+  std::span<double> derivatives() const;
+
+  // Ends the run at the current instant; `failure` makes the exit status 1.
+  void RequestStop(bool failure, const std::string& message) const;
+
+  // Engine use: wiring of this context.
+  void Wire(RunState* run, std::vector<const double*> inputs, std::vector<int> in_widths,
+            std::vector<double*> outputs, std::vector<int> out_widths, int state_offset,
+            int num_states, int rate_index, int block_index);
+  int state_offset() const { return state_offset_; }
+
+ private:
+  RunState* run_ = nullptr;
+  std::vector<const double*> inputs_;
+  std::vector<int> in_widths_;
+  std::vector<double*> outputs_;
+  std::vector<int> out_widths_;
+  int state_offset_ = 0;
+  int num_states_ = 0;
+  int rate_index_ = -1;
+  int block_index_ = -1;
+};
+
+// The compiler's view while it resolves port widths. A block sees its own ports only.
+class WidthContext {
+ public:
+  // How bold the block may be. kStrict: resolve only from complete information. kPartial: some
+  // inputs are still unknown (a feedback loop); resolve from what is known. kDefault: nothing
+  // else resolves; fall back to a default (an Integrator with a scalar initial state: width 1).
+  enum class Stage { kStrict, kPartial, kDefault };
+
+  WidthContext(std::vector<int>* in, std::vector<int>* out, Stage stage)
+      : in_(in), out_(out), stage_(stage) {}
+  Stage stage() const { return stage_; }
+  int num_inputs() const { return static_cast<int>(in_->size()); }
+  int num_outputs() const { return static_cast<int>(out_->size()); }
+  int input_width(int i) const { return (*in_)[i]; }    // kInheritedWidth while unknown
+  int output_width(int j) const { return (*out_)[j]; }  // kInheritedWidth while unknown
+  // Fixes a width; a conflicting width is a compile error naming the port.
+  void SetOutputWidth(int j, int width);
+  void SetInputWidth(int i, int width);
+  bool changed() const { return changed_; }
+
+ private:
+  std::vector<int>* in_;
+  std::vector<int>* out_;
+  Stage stage_;
+  bool changed_ = false;
+};
+
+// Thrown by a block that finds its port widths inconsistent; the compiler locates it.
+class WidthError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Block {
+ public:
+  Block() = default;
+  virtual ~Block() = default;
+  Block(const Block&) = delete;
+  Block& operator=(const Block&) = delete;
+
+  // ---- compile time ----
+  // Resolves inherited widths from known ones. The default treats the block as elementwise:
+  // every inherited port takes the common width of the others, and width-1 inputs broadcast.
+  virtual void PropagateWidths(WidthContext& ctx);
+  // Called once every width is fixed: declare states and zero crossings here.
+  virtual void Setup() {}
+
+  // ---- run time ----
+  virtual void Start(Context& /*ctx*/) {}
+  virtual void CalcOutputs(Context& ctx) = 0;
+  virtual void CalcDerivatives(Context& /*ctx*/) {}
+  virtual void CalcZeroCrossings(Context& /*ctx*/, std::span<double> /*g*/) {}
+  // Returns true when a mode changed (the engine then re-initialises the solver).
+  virtual bool UpdateModes(Context& /*ctx*/) { return false; }
+  // `directions[i]` is +1 (g_i rose through zero), -1 (fell) or 0 (this function had no root).
+  virtual void HandleZeroCrossing(Context& /*ctx*/, std::span<const int> /*directions*/) {}
+  virtual void OnSampleHit(Context& /*ctx*/) {}
+  virtual void UpdateDiscrete(Context& /*ctx*/) {}
+  virtual void CompleteMajorStep(Context& /*ctx*/) {}
+  // The next instant strictly after ctx.time() the solver must land on, or kInfinity.
+  virtual double NextTimeEvent(const Context& /*ctx*/) const { return kInfinity; }
+
+  // ---- what the block declared (read by the engine) ----
+  const std::vector<InputPort>& inputs() const { return inputs_; }
+  const std::vector<OutputPort>& outputs() const { return outputs_; }
+  std::vector<InputPort>& mutable_inputs() { return inputs_; }
+  std::vector<OutputPort>& mutable_outputs() { return outputs_; }
+  const SampleTime& sample_time() const { return sample_time_; }
+  int num_states() const { return num_states_; }
+  const std::vector<std::string>& state_names() const { return state_names_; }
+  int num_zero_crossings() const { return num_zero_crossings_; }
+  bool records_inputs() const { return record_decimation_ > 0; }
+  int record_decimation() const { return record_decimation_; }
+  double max_step_sec() const { return max_step_sec_; }
+  int FindInput(const std::string& name) const;
+  int FindOutput(const std::string& name) const;
+
+ protected:
+  // ---- declarations, in the constructor (ports, sample time) or Setup (states, ZC) ----
+  int DeclareInput(const std::string& name, int width = kInheritedWidth,
+                   bool direct_feedthrough = true);
+  // An input that may be left unconnected; it then reads `value` in every element.
+  int DeclareInputWithDefault(const std::string& name, int width, bool direct_feedthrough,
+                              double value);
+  int DeclareOutput(const std::string& name, int width = kInheritedWidth);
+  void DeclareSampleTime(SampleTime st) { sample_time_ = st; }
+  // `names` (optional) label the states in `wiresim check` and `wiresim linearize`.
+  void DeclareContinuousStates(int n, std::vector<std::string> names = {});
+  void DeclareZeroCrossings(int n) { num_zero_crossings_ = n; }
+  // The engine records this block's inputs on the output grid, every `decimation`-th point.
+  void DeclareRecording(int decimation) { record_decimation_ = decimation; }
+  // The variable-step solvers never step further than this (a delay's length).
+  void DeclareMaxStep(double max_step_sec) { max_step_sec_ = max_step_sec; }
+
+  // Elementwise width rule, for blocks overriding PropagateWidths that still want it.
+  static void PropagateElementwise(WidthContext& ctx);
+
+ private:
+  std::vector<InputPort> inputs_;
+  std::vector<OutputPort> outputs_;
+  SampleTime sample_time_;
+  int num_states_ = 0;
+  std::vector<std::string> state_names_;
+  int num_zero_crossings_ = 0;
+  int record_decimation_ = 0;
+  double max_step_sec_ = kInfinity;
+};
+
+}  // namespace wiresim

@@ -1,0 +1,24 @@
+// The mutable state of one run that every block context points into.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace wiresim {
+
+struct RunState {
+  double time = 0;
+  const double* x = nullptr;   // continuous states of the whole diagram
+  double* x_mutable = nullptr; // non-null only where blocks may reset states (start, events)
+  double* xdot = nullptr;      // derivatives, during CalcDerivatives
+  bool major = false;
+  std::vector<char> rate_hit;  // per sample rate: does it hit now (during a hit's output pass)
+
+  // Stop requests, collected during a major step.
+  bool stop_requested = false;
+  bool stop_is_failure = false;
+  std::string stop_message;
+  int stop_block = -1;
+};
+
+}  // namespace wiresim

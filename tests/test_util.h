@@ -1,0 +1,55 @@
+// Helpers for the test suites: run a diagram written inline, or the wiresim command line, and
+// read back what the Scopes wrote.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace wiresim::testing {
+
+// One Scope's CSV, read back.
+struct ScopeData {
+  std::vector<std::string> columns;       // "time", then the inputs
+  std::vector<std::vector<double>> rows;  // one per output time
+  // The column named `name` ("time", "y", "x[2]"); fails the current test if absent.
+  std::vector<double> Column(const std::string& name) const;
+  // Value of column `name` at the row whose time is nearest `t`.
+  double At(const std::string& name, double t) const;
+};
+
+struct RunResult {
+  int exit_status = 0;  // as the command line would return it: 0, 1 or 2
+  std::string error;    // the formatted error, if any
+  std::map<std::string, ScopeData> scopes;  // by block name ("scope", "plant.scope")
+  long steps = 0, rhs_evaluations = 0, events = 0;
+  double final_time = 0;
+};
+
+// Writes `yaml` to a fresh temporary directory as `file_name`, together with `extra_files`
+// (name -> text, for subsystems), compiles and runs it in-process with `sets` applied
+// ("NAME=VALUE" or "BLOCK.PARAM=VALUE"), and reads back every Scope's CSV.
+RunResult RunYaml(const std::string& yaml, const std::vector<std::string>& sets = {},
+                  const std::map<std::string, std::string>& extra_files = {},
+                  const std::string& file_name = "test.yaml");
+
+// Compiles only; returns the formatted error ("" when it compiles).
+std::string CompileError(const std::string& yaml,
+                         const std::map<std::string, std::string>& extra_files = {},
+                         const std::string& file_name = "test.yaml");
+
+struct CliResult {
+  int exit_status = 0;
+  std::string out, err;
+};
+// Runs the built wiresim binary with `args` (a shell-quoted string), in `working_dir` if given.
+CliResult RunCli(const std::string& args, const std::string& working_dir = "");
+
+// A fresh empty temporary directory, removed at program exit.
+std::string TempDir();
+// The repository's root (for diagrams/ and tests/diagrams/).
+std::string SourceDir();
+// Reads a CSV written by a Scope.
+ScopeData ReadCsv(const std::string& path);
+
+}  // namespace wiresim::testing
