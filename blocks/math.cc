@@ -1,0 +1,710 @@
+// The "Math and routing" family of blocks.md: memoryless functions of the inputs, and blocks that
+// regroup signals.
+//
+//   Gain, Sum, Product, Fcn, Abs, Sign, Saturation, Mux, Demux
+//
+// Elementwise blocks work on every element of an inherited-width signal; a width-1 input or a
+// scalar parameter applies to every element. Abs, Sign and Saturation are ZC blocks: with
+// `zero_crossing: true` each element has a mode, frozen while the solver integrates, updated
+// from the input at every major step and set at the located crossing.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/block.h"
+#include "engine/block_registry.h"
+#include "engine/expression.h"
+#include "engine/params.h"
+#include "engine/value.h"
+
+namespace wiresim {
+namespace {
+
+// Element i of an input that is either full width or a broadcast scalar.
+inline double Element(std::span<const double> u, size_t i) { return u.size() == 1 ? u[0] : u[i]; }
+
+// The width every elementwise block of this file needs in Setup(): its output's, fixed by then.
+int FixedOutputWidth(const Block& block) {
+  int w = block.outputs().at(0).width;
+  if (w == kInheritedWidth)
+    throw std::logic_error("internal error: output width still inherited in Setup()");
+  return w;
+}
+
+std::vector<std::string> NumberedNames(const std::string& prefix, int n) {
+  std::vector<std::string> names;
+  for (int i = 1; i <= n; ++i) names.push_back(prefix + std::to_string(i));
+  return names;
+}
+
+int PositiveCount(const BlockParams& params, const std::string& name) {
+  int n = params.Integer(name);
+  if (n < 1) throw ParamError(name, "must be a positive whole number, got " + std::to_string(n));
+  return n;
+}
+
+// Widths for a block whose parameter has `n` elements (n > 1): the output has width n, and the
+// only input width n, or 1 (broadcast).
+void PropagateParamWidth(WidthContext& ctx, int n, const std::string& what) {
+  int in = ctx.input_width(0);
+  if (in != kInheritedWidth && in != 1 && in != n)
+    throw WidthError("input has width " + std::to_string(in) + " but " + what + " has " +
+                     std::to_string(n) + " elements (the input must have width " +
+                     std::to_string(n) + " or 1)");
+  ctx.SetOutputWidth(0, n);
+  if (in == kInheritedWidth && ctx.stage() != WidthContext::Stage::kStrict) ctx.SetInputWidth(0, n);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+// Gain: a scalar or vector gain multiplies elementwise; a matrix K gives K*u.
+//
+//   in --> [Gain] --> out
+//   scalar: out width = in width; vector of n: out width n (in width n or 1);
+//   matrix r x c: in width c, out width r.
+class Gain : public Block {
+ public:
+  explicit Gain(const BlockParams& params) {
+    const Value& k = params.Numeric("gain");
+    matrix_ = k.is_matrix();
+    k_ = matrix_ ? k.matrix() : Eigen::MatrixXd(k.vector());
+    if (!k_.allFinite()) throw ParamError("gain", "must be finite, got " + k.ToString());
+    if (k_.size() == 0) throw ParamError("gain", "must not be empty");
+    DeclareInput("in");
+    DeclareOutput("out");
+  }
+
+  void PropagateWidths(WidthContext& ctx) override {
+    if (matrix_) {
+      int cols = static_cast<int>(k_.cols()), rows = static_cast<int>(k_.rows());
+      int in = ctx.input_width(0);
+      if (in != kInheritedWidth && in != cols)
+        throw WidthError("input has width " + std::to_string(in) + " but gain is a " +
+                         std::to_string(rows) + "x" + std::to_string(cols) +
+                         " matrix (the input must have width " + std::to_string(cols) + ")");
+      ctx.SetInputWidth(0, cols);
+      ctx.SetOutputWidth(0, rows);
+    } else if (k_.size() > 1) {
+      PropagateParamWidth(ctx, static_cast<int>(k_.size()), "gain");
+    } else {
+      PropagateElementwise(ctx);
+    }
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<const double> u = ctx.input(0);
+    std::span<double> y = ctx.output(0);
+    if (matrix_) {
+      for (Eigen::Index r = 0; r < k_.rows(); ++r) {
+        double sum = 0;
+        for (Eigen::Index c = 0; c < k_.cols(); ++c) sum += k_(r, c) * u[static_cast<size_t>(c)];
+        y[static_cast<size_t>(r)] = sum;
+      }
+    } else if (k_.size() == 1) {
+      double k = k_(0, 0);
+      for (size_t i = 0; i < y.size(); ++i) y[i] = k * u[i];
+    } else {
+      for (size_t i = 0; i < y.size(); ++i)
+        y[i] = k_(static_cast<Eigen::Index>(i), 0) * Element(u, i);
+    }
+  }
+
+ private:
+  bool matrix_ = false;
+  Eigen::MatrixXd k_;  // a vector gain is one column
+};
+
+BlockTypeInfo GainInfo() {
+  return {"Gain",
+          "Math and routing",
+          "Multiplies its input by `gain`. A scalar or a vector gain multiplies elementwise (a "
+          "vector of n gives an output of width n); a matrix K gives K*u, whose width is the "
+          "number of rows of K, and the input must have as many elements as K has columns.",
+          {{"gain", ParamKind::kNumeric, "", true, "", "scalar, vector or matrix"}},
+          {{"in", "inherited (cols of a matrix gain)", "yes", "u"}},
+          {{"out", "inherited (rows of a matrix gain)", "", "gain*u, or K*u"}},
+          [](const BlockParams& p) { return std::make_unique<Gain>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(GainInfo);
+
+// ---------------------------------------------------------------------------------------------
+
+// Sum and Product: a signed sum or a product/quotient of N inputs, elementwise, one character
+// of their text parameter per input.
+//
+//   in1 --> |
+//   ...     |[Sum] --> out      (width: the common width; width-1 inputs broadcast)
+//   inN --> |
+std::vector<bool> ParseOps(const BlockParams& params, const std::string& param, char plain,
+                           char inverted) {
+  const std::string& text = params.Text(param);
+  std::string accepted = std::string("'") + plain + "' or '" + inverted + "'";
+  if (text.empty())
+    throw ParamError(param, "needs one character per input, " + accepted + ", got nothing");
+  std::vector<bool> inverse;
+  for (size_t i = 0; i < text.size(); ++i) {
+    char c = text[i];
+    if (c != plain && c != inverted)
+      throw ParamError(param, "character " + std::to_string(i + 1) + " of '" + text + "' is '" +
+                                  std::string(1, c) + "'; each character must be " + accepted);
+    inverse.push_back(c == inverted);
+  }
+  return inverse;
+}
+
+class Sum : public Block {
+ public:
+  explicit Sum(const BlockParams& params) {
+    for (bool minus : ParseOps(params, "signs", '+', '-')) sign_.push_back(minus ? -1.0 : 1.0);
+    for (const std::string& name : NumberedNames("in", static_cast<int>(sign_.size())))
+      DeclareInput(name);
+    DeclareOutput("out");
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<double> y = ctx.output(0);
+    for (size_t i = 0; i < y.size(); ++i) y[i] = 0;
+    for (size_t j = 0; j < sign_.size(); ++j) {
+      std::span<const double> u = ctx.input(static_cast<int>(j));
+      for (size_t i = 0; i < y.size(); ++i) y[i] += sign_[j] * Element(u, i);
+    }
+  }
+
+ private:
+  std::vector<double> sign_;
+};
+
+BlockTypeInfo SumInfo() {
+  return {"Sum",
+          "Math and routing",
+          "The signed sum of its inputs, elementwise: `signs` has one character per input, '+' "
+          "or '-', and the inputs are in1..inN in that order. Width-1 inputs apply to every "
+          "element.",
+          {{"signs", ParamKind::kText, "\"++\"", false, "", "one '+' or '-' per input"}},
+          {{"in1..inN", "inherited", "yes", "the terms, N = length of signs"}},
+          {{"out", "common width of the inputs", "", "the signed sum"}},
+          [](const BlockParams& p) { return std::make_unique<Sum>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(SumInfo);
+
+class Product : public Block {
+ public:
+  explicit Product(const BlockParams& params) : divide_(ParseOps(params, "ops", '*', '/')) {
+    for (const std::string& name : NumberedNames("in", static_cast<int>(divide_.size())))
+      DeclareInput(name);
+    DeclareOutput("out");
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<double> y = ctx.output(0);
+    for (size_t i = 0; i < y.size(); ++i) y[i] = 1;
+    for (size_t j = 0; j < divide_.size(); ++j) {
+      std::span<const double> u = ctx.input(static_cast<int>(j));
+      if (divide_[j]) {
+        for (size_t i = 0; i < y.size(); ++i) y[i] /= Element(u, i);
+      } else {
+        for (size_t i = 0; i < y.size(); ++i) y[i] *= Element(u, i);
+      }
+    }
+  }
+
+ private:
+  std::vector<bool> divide_;
+};
+
+BlockTypeInfo ProductInfo() {
+  return {"Product",
+          "Math and routing",
+          "The product of its inputs, elementwise: `ops` has one character per input, '*' to "
+          "multiply by it or '/' to divide by it, starting from 1 (so \"/\" gives 1/u). Width-1 "
+          "inputs apply to every element. Division by zero follows IEEE arithmetic.",
+          {{"ops", ParamKind::kText, "\"**\"", false, "", "one '*' or '/' per input"}},
+          {{"in1..inN", "inherited", "yes", "the factors, N = length of ops"}},
+          {{"out", "common width of the inputs", "", "the product"}},
+          [](const BlockParams& p) { return std::make_unique<Product>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(ProductInfo);
+
+// ---------------------------------------------------------------------------------------------
+
+// Fcn: a scalar expression over its inputs u1..uN (u with one input), t and the workspace.
+//
+//   in1 --> |
+//   ...     |[Fcn: expr] --> out    (every port width 1)
+//   inN --> |
+class Fcn : public Block {
+ public:
+  explicit Fcn(const BlockParams& params) : num_inputs_(PositiveCount(params, "inputs")) {
+    // vars_: u1..uN, then t; `u` shares u1's storage.
+    vars_.assign(static_cast<size_t>(num_inputs_) + 1, 0.0);
+    std::vector<std::string> names = NumberedNames("u", num_inputs_);
+    if (num_inputs_ == 1) names.push_back("u");
+    names.push_back("t");
+    expr_.emplace(params.Text("expr"), params.workspace(), names, "expr");
+    for (size_t i = 0; i < static_cast<size_t>(num_inputs_); ++i)
+      expr_->Bind(names[i], &vars_[i]);  // names[i] is u1..uN
+    if (num_inputs_ == 1) expr_->Bind("u", &vars_[0]);
+    expr_->Bind("t", &vars_.back());
+    // The first evaluation parses the bytecode: do it here, not on the run's hot path.
+    try {
+      expr_->Evaluate();
+    } catch (...) {
+      throw ParamError("expr", "cannot evaluate '" + params.Text("expr") + "'");
+    }
+    for (const std::string& name : NumberedNames("in", num_inputs_)) DeclareInput(name, 1);
+    DeclareOutput("out", 1);
+    DeclareSampleTime(expr_->Uses("t") ? SampleTime::Continuous() : SampleTime::Inherited());
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    for (int i = 0; i < num_inputs_; ++i) vars_[static_cast<size_t>(i)] = ctx.input_scalar(i);
+    vars_.back() = ctx.time();
+    ctx.output(0)[0] = expr_->Evaluate();
+  }
+
+ private:
+  const int num_inputs_;
+  std::vector<double> vars_;  // bound by address: never resized after construction
+  std::optional<CompiledExpression> expr_;
+};
+
+BlockTypeInfo FcnInfo() {
+  return {"Fcn",
+          "Math and routing",
+          "Evaluates the scalar expression `expr` over its inputs u1..uN (with one input, `u` "
+          "also names it), the time `t` and the names of the diagram's workspace, with the "
+          "functions of diagram-format.md.",
+          {{"expr", ParamKind::kText, "", true, "", "the expression, e.g. \"u1*sin(t) + k*u2\""},
+           {"inputs", ParamKind::kInteger, "1", false, "", "number of inputs N"}},
+          {{"in1..inN", "1", "yes", "u1..uN"}},
+          {{"out", "1", "", "the value of expr"}},
+          [](const BlockParams& p) { return std::make_unique<Fcn>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(FcnInfo);
+
+// ---------------------------------------------------------------------------------------------
+
+// Sign of x with a zero where x is exactly 0.
+inline int SignOf(double x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
+
+// Abs: |u|, elementwise.
+//
+//   in --> [Abs] --> out   (inherited width)
+//
+// ZC: one function per element, g = u. The mode is the sign used (+1 or -1; out = mode*u); an
+// input exactly at zero keeps the mode it had, which gives the same output there.
+class Abs : public Block {
+ public:
+  explicit Abs(const BlockParams& params) : zero_crossing_(params.Bool("zero_crossing")) {
+    DeclareInput("in");
+    DeclareOutput("out");
+  }
+
+  void Setup() override {
+    if (!zero_crossing_) return;
+    int w = FixedOutputWidth(*this);
+    mode_.assign(static_cast<size_t>(w), 1);
+    DeclareZeroCrossings(w);
+  }
+
+  void Start(Context& /*ctx*/) override { std::fill(mode_.begin(), mode_.end(), 1); }
+
+  bool UpdateModes(Context& ctx) override {
+    std::span<const double> u = ctx.input(0);
+    bool changed = false;
+    for (size_t i = 0; i < mode_.size(); ++i) {
+      int m = SignOf(u[i]);
+      if (m != 0 && m != mode_[i]) {
+        mode_[i] = m;
+        changed = true;
+      }
+    }
+    return changed;
+  }
+
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+    std::span<const double> u = ctx.input(0);
+    for (size_t i = 0; i < g.size(); ++i) g[i] = u[i];
+  }
+
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+    std::span<const double> u = ctx.input(0);
+    for (size_t i = 0; i < mode_.size(); ++i) {
+      if (directions[i] == 0) continue;
+      int m = SignOf(u[i]);
+      mode_[i] = m != 0 ? m : directions[i];
+    }
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<const double> u = ctx.input(0);
+    std::span<double> y = ctx.output(0);
+    if (zero_crossing_) {
+      for (size_t i = 0; i < y.size(); ++i) y[i] = mode_[i] * u[i];
+    } else {
+      for (size_t i = 0; i < y.size(); ++i) y[i] = std::abs(u[i]);
+    }
+  }
+
+ private:
+  const bool zero_crossing_;
+  std::vector<int> mode_;  // per element: +1 or -1
+};
+
+BlockTypeInfo AbsInfo() {
+  return {"Abs",
+          "Math and routing",
+          "The absolute value of its input, elementwise. ZC at u = 0: while the solver "
+          "integrates, each element keeps the sign it had at the last major step, and the sign "
+          "changes at the located crossing.",
+          {ZeroCrossingParam()},
+          {{"in", "inherited", "yes", "u"}},
+          {{"out", "width of in", "", "|u|"}},
+          [](const BlockParams& p) { return std::make_unique<Abs>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(AbsInfo);
+
+// Sign: -1, 0 or 1, elementwise.
+//
+//   in --> [Sign] --> out   (inherited width)
+//
+// ZC: one function per element, g = u; the output is the mode. At a major step the mode is
+// the input's sign (0 for an input exactly at zero, which then takes its mode from the next
+// step), except right after a located crossing, where an input exactly at zero keeps the mode
+// the crossing's direction gave it.
+class Sign : public Block {
+ public:
+  explicit Sign(const BlockParams& params) : zero_crossing_(params.Bool("zero_crossing")) {
+    DeclareInput("in");
+    DeclareOutput("out");
+  }
+
+  void Setup() override {
+    if (!zero_crossing_) return;
+    int w = FixedOutputWidth(*this);
+    mode_.assign(static_cast<size_t>(w), 0);
+    crossed_at_.assign(static_cast<size_t>(w), std::nan(""));
+    DeclareZeroCrossings(w);
+  }
+
+  void Start(Context& /*ctx*/) override {
+    std::fill(mode_.begin(), mode_.end(), 0);
+    std::fill(crossed_at_.begin(), crossed_at_.end(), std::nan(""));
+  }
+
+  bool UpdateModes(Context& ctx) override {
+    std::span<const double> u = ctx.input(0);
+    bool changed = false;
+    for (size_t i = 0; i < mode_.size(); ++i) {
+      int m = SignOf(u[i]);
+      if (m == 0 && crossed_at_[i] == ctx.time()) continue;
+      if (m != mode_[i]) {
+        mode_[i] = m;
+        changed = true;
+      }
+    }
+    return changed;
+  }
+
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+    std::span<const double> u = ctx.input(0);
+    for (size_t i = 0; i < g.size(); ++i) g[i] = u[i];
+  }
+
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+    std::span<const double> u = ctx.input(0);
+    for (size_t i = 0; i < mode_.size(); ++i) {
+      if (directions[i] == 0) continue;
+      int m = SignOf(u[i]);
+      mode_[i] = m != 0 ? m : directions[i];
+      crossed_at_[i] = ctx.time();
+    }
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<const double> u = ctx.input(0);
+    std::span<double> y = ctx.output(0);
+    if (zero_crossing_) {
+      for (size_t i = 0; i < y.size(); ++i) y[i] = mode_[i];
+    } else {
+      for (size_t i = 0; i < y.size(); ++i) y[i] = SignOf(u[i]);
+    }
+  }
+
+ private:
+  const bool zero_crossing_;
+  std::vector<int> mode_;           // per element: -1, 0 or 1
+  std::vector<double> crossed_at_;  // per element: time of the last located crossing
+};
+
+BlockTypeInfo SignInfo() {
+  return {"Sign",
+          "Math and routing",
+          "-1, 0 or 1 as its input is negative, zero or positive, elementwise. ZC at u = 0: "
+          "while the solver integrates the output is frozen at its value of the last major "
+          "step, and it changes at the located crossing. An input that starts at exactly zero "
+          "gives 0, then takes its sign from the first step after.",
+          {ZeroCrossingParam()},
+          {{"in", "inherited", "yes", "u"}},
+          {{"out", "width of in", "", "sgn(u)"}},
+          [](const BlockParams& p) { return std::make_unique<Sign>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(SignInfo);
+
+// Saturation: the input clamped to [lower, upper], elementwise.
+//
+//   in --> [Saturation] --> out   (inherited width; or n for limits that are vectors of n)
+//
+// ZC: two functions per element, g = u - upper and g = u - lower. The mode is +1 (at upper),
+// 0 (linear) or -1 (at lower). An input exactly at a limit gives the same output in either
+// adjacent mode, and keeps the mode it had (or takes the crossing's direction at an event).
+class Saturation : public Block {
+ public:
+  explicit Saturation(const BlockParams& params)
+      : zero_crossing_(params.Bool("zero_crossing")),
+        upper_(Limit(params, "upper")),
+        lower_(Limit(params, "lower")) {
+    if (upper_.size() != lower_.size() && upper_.size() != 1 && lower_.size() != 1)
+      throw ParamError("lower", "has " + std::to_string(lower_.size()) +
+                                    " elements but upper has " + std::to_string(upper_.size()) +
+                                    " (vector limits must have the same length, or be scalars)");
+    param_width_ = std::max(upper_.size(), lower_.size());
+    for (size_t i = 0; i < param_width_; ++i)
+      if (Lower(i) > Upper(i))
+        throw ParamError("lower", "must not exceed upper, got lower " + FormatDouble(Lower(i)) +
+                                      " > upper " + FormatDouble(Upper(i)));
+    DeclareInput("in");
+    DeclareOutput("out");
+  }
+
+  void PropagateWidths(WidthContext& ctx) override {
+    if (param_width_ > 1)
+      PropagateParamWidth(ctx, static_cast<int>(param_width_), "the limits");
+    else
+      PropagateElementwise(ctx);
+  }
+
+  void Setup() override {
+    if (!zero_crossing_) return;
+    int w = FixedOutputWidth(*this);
+    mode_.assign(static_cast<size_t>(w), 0);
+    DeclareZeroCrossings(2 * w);
+  }
+
+  void Start(Context& /*ctx*/) override { std::fill(mode_.begin(), mode_.end(), 0); }
+
+  bool UpdateModes(Context& ctx) override {
+    std::span<const double> u = ctx.input(0);
+    bool changed = false;
+    for (size_t i = 0; i < mode_.size(); ++i) {
+      int m = Classify(Element(u, i), i, mode_[i]);
+      if (m != mode_[i]) {
+        mode_[i] = m;
+        changed = true;
+      }
+    }
+    return changed;
+  }
+
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+    std::span<const double> u = ctx.input(0);
+    for (size_t i = 0; i < mode_.size(); ++i) {
+      double x = Element(u, i);
+      g[2 * i] = x - Upper(i);
+      g[2 * i + 1] = x - Lower(i);
+    }
+  }
+
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+    std::span<const double> u = ctx.input(0);
+    for (size_t i = 0; i < mode_.size(); ++i) {
+      int up = directions[2 * i], low = directions[2 * i + 1];
+      if (up == 0 && low == 0) continue;
+      // The direction decides only for an input exactly at the limit it crossed: rising
+      // through upper saturates there, falling through it leaves saturation (lower alike).
+      int after = up > 0 ? 1 : (up < 0 ? 0 : (low < 0 ? -1 : 0));
+      mode_[i] = Classify(Element(u, i), i, after);
+    }
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<const double> u = ctx.input(0);
+    std::span<double> y = ctx.output(0);
+    for (size_t i = 0; i < y.size(); ++i) {
+      double x = Element(u, i);
+      int m = zero_crossing_ ? mode_[i] : Classify(x, i, 0);
+      y[i] = m > 0 ? Upper(i) : (m < 0 ? Lower(i) : x);
+    }
+  }
+
+ private:
+  static Eigen::VectorXd Limit(const BlockParams& params, const std::string& name) {
+    Eigen::VectorXd v = params.Vector(name);
+    if (v.size() == 0) throw ParamError(name, "must not be empty");
+    for (double x : v)
+      if (std::isnan(x)) throw ParamError(name, "must be a number or .inf / -.inf, got NaN");
+    return v;
+  }
+  double Upper(size_t i) const {
+    return upper_.size() == 1 ? upper_[0] : upper_[static_cast<Eigen::Index>(i)];
+  }
+  double Lower(size_t i) const {
+    return lower_.size() == 1 ? lower_[0] : lower_[static_cast<Eigen::Index>(i)];
+  }
+
+  // The mode for input x of element i. Strictly outside or inside the limits the input decides.
+  // Exactly at a limit both adjacent modes (saturated there, or linear) give the same output:
+  // `preferred` is taken if it is one of them, else the saturated one.
+  int Classify(double x, size_t i, int preferred) const {
+    double upper = Upper(i), lower = Lower(i);
+    if (x > upper) return 1;
+    if (x < lower) return -1;
+    if (x > lower && x < upper) return 0;
+    if (x == upper && x == lower) return preferred;  // a zero-width band: every mode gives x
+    int saturated = x == upper ? 1 : -1;
+    return preferred == saturated || preferred == 0 ? preferred : saturated;
+  }
+
+  const bool zero_crossing_;
+  const Eigen::VectorXd upper_, lower_;
+  size_t param_width_ = 1;
+  std::vector<int> mode_;  // per element: -1 lower, 0 linear, +1 upper
+};
+
+BlockTypeInfo SaturationInfo() {
+  return {"Saturation",
+          "Math and routing",
+          "Clamps its input to [lower, upper], elementwise. The limits are scalars, or vectors "
+          "of the signal's width. ZC at both limits: while the solver integrates each element "
+          "stays in the region (below, between, above) of the last major step, and changes at "
+          "the located crossing.",
+          {{"upper", ParamKind::kVector, "0.5", false, "", "upper limit (may be .inf)", true},
+           {"lower", ParamKind::kVector, "-0.5", false, "", "lower limit (may be -.inf)", true},
+           ZeroCrossingParam()},
+          {{"in", "inherited", "yes", "u"}},
+          {{"out", "width of in", "", "min(max(u, lower), upper)"}},
+          [](const BlockParams& p) { return std::make_unique<Saturation>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(SaturationInfo);
+
+// ---------------------------------------------------------------------------------------------
+
+// Mux: the concatenation of its inputs.
+//
+//   in1 --> |
+//   ...     |[Mux] --> out   (width: sum of the input widths)
+//   inN --> |
+class Mux : public Block {
+ public:
+  explicit Mux(const BlockParams& params) {
+    for (const std::string& name : NumberedNames("in", PositiveCount(params, "inputs")))
+      DeclareInput(name);
+    DeclareOutput("out");
+  }
+
+  void PropagateWidths(WidthContext& ctx) override {
+    int known = 0, unknown = -1, num_unknown = 0;
+    for (int i = 0; i < ctx.num_inputs(); ++i) {
+      int w = ctx.input_width(i);
+      if (w == kInheritedWidth) {
+        unknown = i;
+        ++num_unknown;
+      } else {
+        known += w;
+      }
+    }
+    if (num_unknown == 0) {
+      ctx.SetOutputWidth(0, known);
+      return;
+    }
+    // One input fed from a loop: it takes what the output leaves.
+    int out = ctx.output_width(0);
+    if (num_unknown == 1 && out != kInheritedWidth && ctx.stage() != WidthContext::Stage::kStrict) {
+      if (out - known < 1)
+        throw WidthError("output has width " + std::to_string(out) + " but the other inputs " +
+                         "already have " + std::to_string(known) + " elements");
+      ctx.SetInputWidth(unknown, out - known);
+    }
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<double> y = ctx.output(0);
+    size_t k = 0;
+    for (int j = 0; j < static_cast<int>(inputs().size()); ++j)
+      for (double x : ctx.input(j)) y[k++] = x;
+  }
+};
+
+BlockTypeInfo MuxInfo() {
+  return {"Mux",
+          "Math and routing",
+          "Concatenates its inputs in1..inN, in that order, into one signal whose width is the "
+          "sum of theirs.",
+          {{"inputs", ParamKind::kInteger, "2", false, "", "number of inputs N"}},
+          {{"in1..inN", "inherited", "yes", "the parts"}},
+          {{"out", "sum of the input widths", "", "in1, then in2, ..."}},
+          [](const BlockParams& p) { return std::make_unique<Mux>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(MuxInfo);
+
+// Demux: its input split into N equal parts.
+//
+//            | --> out1
+//   in --> [Demux] ...      (each output: in width / N)
+//            | --> outN
+class Demux : public Block {
+ public:
+  explicit Demux(const BlockParams& params) {
+    DeclareInput("in");
+    for (const std::string& name : NumberedNames("out", PositiveCount(params, "outputs")))
+      DeclareOutput(name);
+  }
+
+  void PropagateWidths(WidthContext& ctx) override {
+    int n = ctx.num_outputs();
+    int in = ctx.input_width(0);
+    if (in != kInheritedWidth) {
+      if (in % n != 0)
+        throw WidthError("input has width " + std::to_string(in) + ", which does not split into " +
+                         std::to_string(n) + " equal parts");
+      for (int j = 0; j < n; ++j) ctx.SetOutputWidth(j, in / n);
+      return;
+    }
+    // Fed from a loop: an output whose width is known fixes all of them.
+    if (ctx.stage() == WidthContext::Stage::kStrict) return;
+    for (int j = 0; j < n; ++j) {
+      int w = ctx.output_width(j);
+      if (w == kInheritedWidth) continue;
+      ctx.SetInputWidth(0, w * n);
+      for (int k = 0; k < n; ++k) ctx.SetOutputWidth(k, w);
+      return;
+    }
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<const double> u = ctx.input(0);
+    size_t k = 0;
+    for (int j = 0; j < static_cast<int>(outputs().size()); ++j)
+      for (double& y : ctx.output(j)) y = u[k++];
+  }
+};
+
+BlockTypeInfo DemuxInfo() {
+  return {"Demux",
+          "Math and routing",
+          "Splits its input into `outputs` equal parts out1..outN, in order; the input's width "
+          "must be a multiple of N.",
+          {{"outputs", ParamKind::kInteger, "2", false, "", "number of outputs N"}},
+          {{"in", "inherited (a multiple of N)", "yes", "the signal to split"}},
+          {{"out1..outN", "in width / N", "", "consecutive parts of in"}},
+          [](const BlockParams& p) { return std::make_unique<Demux>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(DemuxInfo);
+
+}  // namespace
+}  // namespace wiresim

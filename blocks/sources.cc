@@ -1,0 +1,301 @@
+// The Sources family of blocks.md: blocks with no inputs that produce a signal from the
+// parameters and the time alone.
+//
+//   Constant, Step, Ramp, Sine, Clock, UniformNoise
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/block.h"
+#include "engine/block_registry.h"
+#include "engine/params.h"
+#include "engine/value.h"
+
+namespace wiresim {
+namespace {
+
+double FiniteScalar(const BlockParams& params, const std::string& name) {
+  double x = params.Scalar(name);
+  if (!std::isfinite(x)) throw ParamError(name, "must be finite, got " + FormatDouble(x));
+  return x;
+}
+
+// Constant: `value`, computed once.
+//
+//   Constant --> out   (width: size of value)
+class Constant : public Block {
+ public:
+  explicit Constant(const BlockParams& params) {
+    const Value& v = params.Numeric("value");
+    if (v.is_matrix())
+      throw ParamError("value", "expected a scalar or a vector, got " + v.ShapeName());
+    value_ = v.vector();
+    for (double x : value_)
+      if (!std::isfinite(x)) throw ParamError("value", "must be finite, got " + v.ToString());
+    DeclareOutput("out", static_cast<int>(value_.size()));
+    DeclareSampleTime(SampleTime::Constant());
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<double> y = ctx.output(0);
+    for (size_t i = 0; i < y.size(); ++i) y[i] = value_[static_cast<Eigen::Index>(i)];
+  }
+
+ private:
+  Eigen::VectorXd value_;
+};
+
+BlockTypeInfo ConstantInfo() {
+  return {"Constant",
+          "Sources",
+          "Outputs `value`, a scalar or a vector (the output's width is the vector's length). "
+          "Computed once, at the start of the run.",
+          {{"value", ParamKind::kNumeric, "", true, "", "the output: a scalar or a vector"}},
+          {},
+          {{"out", "size of value", "", "value"}},
+          [](const BlockParams& p) { return std::make_unique<Constant>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(ConstantInfo);
+
+// Step: `before` for t < time, `after` from t = time on.
+//
+//   Step --> out   (width 1)
+//
+// The edge is a time event. The level is a mode, updated only at major steps, so that the
+// solver never sees the edge inside a step.
+class Step : public Block {
+ public:
+  explicit Step(const BlockParams& params)
+      : time_(FiniteScalar(params, "time")),
+        before_(FiniteScalar(params, "before")),
+        after_(FiniteScalar(params, "after")) {
+    DeclareOutput("out", 1);
+    DeclareSampleTime(SampleTime::Continuous());
+  }
+
+  void Start(Context& ctx) override { on_ = ctx.time() >= time_; }
+
+  bool UpdateModes(Context& ctx) override {
+    bool on = ctx.time() >= time_;
+    bool changed = on != on_;
+    on_ = on;
+    return changed;
+  }
+
+  void CalcOutputs(Context& ctx) override { ctx.output(0)[0] = on_ ? after_ : before_; }
+
+  double NextTimeEvent(const Context& ctx) const override {
+    return ctx.time() < time_ ? time_ : kInfinity;
+  }
+
+ private:
+  const double time_, before_, after_;
+  bool on_ = false;
+};
+
+BlockTypeInfo StepInfo() {
+  return {"Step",
+          "Sources",
+          "Outputs `before` for t < `time` and `after` from t = `time` on. The edge is a time "
+          "event: every solver lands on it exactly.",
+          {{"time", ParamKind::kScalar, "1", false, "s", "instant of the step"},
+           {"before", ParamKind::kScalar, "0", false, "", "output before the step"},
+           {"after", ParamKind::kScalar, "1", false, "", "output from the step on"}},
+          {},
+          {{"out", "1", "", "before, then after"}},
+          [](const BlockParams& p) { return std::make_unique<Step>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(StepInfo);
+
+// Ramp: `initial` until t = start, then initial + slope*(t - start).
+//
+//   Ramp --> out   (width 1)
+//
+// The kink at `start` is a time event; whether the ramp has started is a mode.
+class Ramp : public Block {
+ public:
+  explicit Ramp(const BlockParams& params)
+      : slope_(FiniteScalar(params, "slope")),
+        start_(FiniteScalar(params, "start")),
+        initial_(FiniteScalar(params, "initial")) {
+    DeclareOutput("out", 1);
+    DeclareSampleTime(SampleTime::Continuous());
+  }
+
+  void Start(Context& ctx) override { started_ = ctx.time() >= start_; }
+
+  bool UpdateModes(Context& ctx) override {
+    bool started = ctx.time() >= start_;
+    bool changed = started != started_;
+    started_ = started;
+    return changed;
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    ctx.output(0)[0] = started_ ? initial_ + slope_ * (ctx.time() - start_) : initial_;
+  }
+
+  double NextTimeEvent(const Context& ctx) const override {
+    return ctx.time() < start_ ? start_ : kInfinity;
+  }
+
+ private:
+  const double slope_, start_, initial_;
+  bool started_ = false;
+};
+
+BlockTypeInfo RampInfo() {
+  return {"Ramp",
+          "Sources",
+          "Outputs `initial` for t < `start`, then `initial + slope*(t - start)`. The start is a "
+          "time event.",
+          {{"slope", ParamKind::kScalar, "1", false, "1/s", "rate of change after the start"},
+           {"start", ParamKind::kScalar, "0", false, "s", "instant the ramp starts"},
+           {"initial", ParamKind::kScalar, "0", false, "", "output before the start"}},
+          {},
+          {{"out", "1", "", "the ramp"}},
+          [](const BlockParams& p) { return std::make_unique<Ramp>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(RampInfo);
+
+// Sine: bias + amplitude*sin(frequency*t + phase).
+//
+//   Sine --> out   (width 1)
+class Sine : public Block {
+ public:
+  explicit Sine(const BlockParams& params)
+      : amplitude_(FiniteScalar(params, "amplitude")),
+        frequency_(FiniteScalar(params, "frequency")),
+        phase_(FiniteScalar(params, "phase")),
+        bias_(FiniteScalar(params, "bias")) {
+    DeclareOutput("out", 1);
+    DeclareSampleTime(SampleTime::Continuous());
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    ctx.output(0)[0] = bias_ + amplitude_ * std::sin(frequency_ * ctx.time() + phase_);
+  }
+
+ private:
+  const double amplitude_, frequency_, phase_, bias_;
+};
+
+BlockTypeInfo SineInfo() {
+  return {"Sine",
+          "Sources",
+          "Outputs `bias + amplitude*sin(frequency*t + phase)`.",
+          {{"amplitude", ParamKind::kScalar, "1", false, "", "peak deviation from the bias"},
+           {"frequency", ParamKind::kScalar, "1", false, "rad/s", "angular frequency"},
+           {"phase", ParamKind::kScalar, "0", false, "rad", "phase at t = 0"},
+           {"bias", ParamKind::kScalar, "0", false, "", "offset added to the sine"}},
+          {},
+          {{"out", "1", "", "the sine wave"}},
+          [](const BlockParams& p) { return std::make_unique<Sine>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(SineInfo);
+
+// Clock: the simulation time.
+//
+//   Clock --> out   (width 1)
+class Clock : public Block {
+ public:
+  explicit Clock(const BlockParams& /*params*/) {
+    DeclareOutput("out", 1);
+    DeclareSampleTime(SampleTime::Continuous());
+  }
+
+  void CalcOutputs(Context& ctx) override { ctx.output(0)[0] = ctx.time(); }
+};
+
+BlockTypeInfo ClockInfo() {
+  return {"Clock",
+          "Sources",
+          "Outputs the simulation time t.",
+          {},
+          {},
+          {{"out", "1", "", "t, in seconds"}},
+          [](const BlockParams& p) { return std::make_unique<Clock>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(ClockInfo);
+
+// UniformNoise: a new draw from [minimum, maximum) at every sample hit, held in between.
+//
+//   UniformNoise --> out   (width `width`)
+//
+// The draws are specified bit for bit (blocks.md): std::mt19937_64 seeded with `seed`, each
+// draw minimum + (maximum - minimum) * (b >> 11) * 2^-53 from one 64-bit output b, `width`
+// draws per hit, element 1 first. Start re-seeds, so every run gives the same sequence.
+class UniformNoise : public Block {
+ public:
+  explicit UniformNoise(const BlockParams& params)
+      : minimum_(FiniteScalar(params, "minimum")), maximum_(FiniteScalar(params, "maximum")) {
+    if (minimum_ > maximum_)
+      throw ParamError("maximum", "must be at least minimum (" + FormatDouble(minimum_) +
+                                      "), got " + FormatDouble(maximum_));
+    double seed = params.Scalar("seed");
+    // Whole numbers in [0, 2^64): every double there is exact, and converts without loss.
+    if (!std::isfinite(seed) || seed < 0 || seed != std::floor(seed) || seed >= 0x1p64)
+      throw ParamError("seed", "must be a non-negative whole number, got " + FormatDouble(seed));
+    seed_ = static_cast<std::uint64_t>(seed);
+    int width = params.Integer("width");
+    if (width < 1)
+      throw ParamError("width", "must be a positive whole number, got " + std::to_string(width));
+    held_.assign(static_cast<size_t>(width), 0.0);
+    DeclareOutput("out", width);
+    DeclareSampleTime(SampleTime::Discrete(params.Scalar("sample_time"), 0, "sample_time"));
+  }
+
+  void Start(Context& /*ctx*/) override {
+    generator_.seed(seed_);
+    last_hit_sec_ = std::nan("");
+    std::fill(held_.begin(), held_.end(), 0.0);
+  }
+
+  void OnSampleHit(Context& ctx) override {
+    if (ctx.time() == last_hit_sec_) return;  // one draw per hit, however often asked
+    last_hit_sec_ = ctx.time();
+    for (double& x : held_) {
+      std::uint64_t b = generator_();
+      x = minimum_ + (maximum_ - minimum_) * static_cast<double>(b >> 11) * 0x1p-53;
+    }
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<double> y = ctx.output(0);
+    for (size_t i = 0; i < y.size(); ++i) y[i] = held_[i];
+  }
+
+ private:
+  const double minimum_, maximum_;
+  std::uint64_t seed_ = 0;
+  std::mt19937_64 generator_;
+  std::vector<double> held_;
+  double last_hit_sec_ = 0;
+};
+
+BlockTypeInfo UniformNoiseInfo() {
+  return {"UniformNoise",
+          "Sources",
+          "A new draw from [minimum, maximum) at every sample hit k*sample_time, held in "
+          "between. The sequence is the same on every platform: std::mt19937_64 seeded with "
+          "`seed`, each draw minimum + (maximum - minimum) * (b >> 11) * 2^-53 from one 64-bit "
+          "output b, `width` draws per hit, element 1 first.",
+          {{"minimum", ParamKind::kScalar, "-1", false, "", "lower end of the range (included)"},
+           {"maximum", ParamKind::kScalar, "1", false, "", "upper end of the range (excluded)"},
+           {"seed", ParamKind::kScalar, "0", false, "",
+            "seed of the generator, a non-negative whole number"},
+           {"sample_time", ParamKind::kScalar, "0.1", false, "s", "time between draws"},
+           {"width", ParamKind::kInteger, "1", false, "", "number of independent draws per hit"}},
+          {},
+          {{"out", "width", "", "the held draws"}},
+          [](const BlockParams& p) { return std::make_unique<UniformNoise>(p); }};
+}
+WIRESIM_REGISTER_BLOCK(UniformNoiseInfo);
+
+}  // namespace
+}  // namespace wiresim
