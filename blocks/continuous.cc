@@ -1,0 +1,988 @@
+// The Continuous family: Integrator, TransferFcn, StateSpace, PID, PadeDelay, TransportDelay.
+//
+// TransferFcn, StateSpace and PadeDelay are one linear state-space block, x' = Ax + Bu,
+// y = Cx + Du; the two transfer-function types build (A, B, C, D) from polynomial coefficients
+// with RealizeTransferFunction below.
+//
+// The blocks with limits (Integrator, PID) are ZC blocks: with `zero_crossing: true` each keeps
+// a mode that is frozen while the solver integrates and changes only at a major step or at a
+// located zero crossing; with `zero_crossing: false` they evaluate the limits directly.
+
+#include "blocks/continuous.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "engine/block.h"
+#include "engine/block_registry.h"
+#include "engine/params.h"
+#include "engine/value.h"
+
+namespace wiresim {
+namespace {
+
+using ConstVecMap = Eigen::Map<const Eigen::VectorXd>;
+using VecMap = Eigen::Map<Eigen::VectorXd>;
+
+ConstVecMap AsVector(std::span<const double> s) {
+  return ConstVecMap(s.data(), static_cast<Eigen::Index>(s.size()));
+}
+VecMap AsVector(std::span<double> s) {
+  return VecMap(s.data(), static_cast<Eigen::Index>(s.size()));
+}
+
+std::vector<std::string> IndexedNames(const std::string& base, int n) {
+  if (n == 1) return {base};
+  std::vector<std::string> names;
+  for (int i = 1; i <= n; ++i) names.push_back(base + "[" + std::to_string(i) + "]");
+  return names;
+}
+
+// A scalar or a vector parameter (`initial`); a matrix is an error. A scalar comes back as a
+// vector of one and `*is_scalar` tells the two apart: a scalar broadcasts, a vector fixes a width.
+Eigen::VectorXd ScalarOrVector(const BlockParams& p, const std::string& name, bool* is_scalar) {
+  const Value& v = p.Numeric(name);
+  if (v.is_matrix()) throw ParamError(name, "expected a scalar or a vector, got " + v.ShapeName());
+  *is_scalar = v.is_scalar();
+  return v.vector();
+}
+
+// The width of output 0, read in Setup(): the compiler has fixed every width by then.
+int ResolvedWidth(const Block& b, const char* type) {
+  int w = b.outputs().at(0).width;
+  if (w < 1) throw std::logic_error(std::string(type) + ": Setup() before its width is known");
+  return w;
+}
+
+std::string Fmt(double x) { return FormatDouble(x); }
+
+// ---------------------------------------------------------------------------------------------
+// Linear systems.
+
+struct LinearRealization {
+  Eigen::MatrixXd A, B, C, D;
+};
+
+// Parlett-Reinsch balancing by powers of two (exact in floating point): x = S z with S diagonal,
+// so that the rows and columns of S^-1 A S have comparable norms. A companion matrix of a
+// high-order polynomial (PadeDelay of order 10) has coefficients spread over twelve decades;
+// its raw canonical states do too, and the solver's absolute tolerance then means nothing for
+// the small ones. Balanced, the states have comparable magnitudes. The transfer function is
+// unchanged: A' = S^-1 A S, B' = S^-1 B, C' = C S.
+void Balance(LinearRealization& sys) {
+  const Eigen::Index n = sys.A.rows();
+  constexpr double kRadix = 2, kRadix2 = kRadix * kRadix;
+  for (bool done = false; !done;) {
+    done = true;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      double c = 0, r = 0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (j == i) continue;
+        c += std::abs(sys.A(j, i));
+        r += std::abs(sys.A(i, j));
+      }
+      if (c == 0 || r == 0) continue;
+      const double s = c + r;
+      double f = 1, g = r / kRadix;
+      while (c < g) {
+        f *= kRadix;
+        c *= kRadix2;
+      }
+      g = r * kRadix;
+      while (c > g) {
+        f /= kRadix;
+        c /= kRadix2;
+      }
+      if ((c + r) / f < 0.95 * s) {
+        done = false;
+        sys.A.row(i) /= f;
+        sys.A.col(i) *= f;
+        sys.B.row(i) /= f;
+        sys.C.col(i) *= f;
+      }
+    }
+  }
+}
+
+// A single-input single-output transfer function num(s)/den(s), coefficients in descending
+// powers of s, as a (balanced) controllable canonical realisation with deg den states:
+//
+//   den normalised so that den[0] = 1: s^n + a1 s^(n-1) + ... + an
+//   num padded to n+1 coefficients b0 ... bn;  D = b0,  c_i = b_i - b0 a_i
+//   A = [-a1 -a2 ... -an; I 0],  B = e1,  C = [c1 ... cn]
+//
+// Throws ParamError(num_param / den_param) for an improper or malformed function.
+LinearRealization RealizeTransferFunction(Eigen::VectorXd num, const Eigen::VectorXd& den,
+                                          const std::string& num_param,
+                                          const std::string& den_param) {
+  if (den.size() == 0) throw ParamError(den_param, "the denominator has no coefficients");
+  if (den[0] == 0)
+    throw ParamError(den_param, "the leading coefficient of the denominator (of s^" +
+                                    std::to_string(den.size() - 1) + ") must not be zero");
+  // Leading zeros of the numerator do not raise its degree.
+  Eigen::Index lead = 0;
+  while (lead < num.size() && num[lead] == 0) ++lead;
+  num = num.tail(num.size() - lead).eval();
+  const Eigen::Index n = den.size() - 1;
+  const Eigen::Index deg_num = num.size() - 1;  // -1 for a zero numerator
+  if (deg_num > n)
+    throw ParamError(num_param, "the transfer function is improper: the numerator has degree " +
+                                    std::to_string(deg_num) + " but the denominator degree " +
+                                    std::to_string(n) + " (a proper one has deg num <= deg den)");
+  Eigen::VectorXd a = den / den[0];
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(n + 1);
+  if (num.size() > 0) b.tail(num.size()) = num / den[0];
+
+  LinearRealization sys;
+  sys.A = Eigen::MatrixXd::Zero(n, n);
+  sys.B = Eigen::MatrixXd::Zero(n, 1);
+  sys.C = Eigen::MatrixXd::Zero(1, n);
+  sys.D = Eigen::MatrixXd::Constant(1, 1, b[0]);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    sys.A(0, i) = -a[i + 1];
+    if (i > 0) sys.A(i, i - 1) = 1;
+    sys.C(0, i) = b[i + 1] - b[0] * a[i + 1];
+  }
+  if (n > 0) sys.B(0, 0) = 1;
+  Balance(sys);
+  return sys;
+}
+
+// x' = A x + B u, y = C x + D u, with n states (none: a pure gain D), m inputs, p outputs.
+//
+//   in (width m; feedthrough iff D != 0) -> [ A B C D ] -> out (width p)
+class LinearSystemBlock : public Block {
+ public:
+  LinearSystemBlock(LinearRealization sys, Eigen::VectorXd initial)
+      : sys_(std::move(sys)), initial_(std::move(initial)) {
+    feedthrough_ = (sys_.D.array() != 0).any();
+    DeclareInput("in", static_cast<int>(sys_.D.cols()), feedthrough_);
+    DeclareOutput("out", static_cast<int>(sys_.D.rows()));
+    if (num_states_declared() > 0) DeclareSampleTime(SampleTime::Continuous());
+  }
+
+  // The widths are fixed by the matrices; the compiler checks what is connected.
+  void PropagateWidths(WidthContext& /*ctx*/) override {}
+
+  void Setup() override {
+    const int n = num_states_declared();
+    if (n > 0) DeclareContinuousStates(n, IndexedNames("x", n));
+  }
+
+  void Start(Context& ctx) override {
+    if (num_states_declared() > 0) AsVector(ctx.mutable_state()) = initial_;
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    VecMap y = AsVector(ctx.output(0));
+    if (num_states_declared() > 0) {
+      y.noalias() = sys_.C * AsVector(ctx.state());
+    } else {
+      y.setZero();
+    }
+    // A non-feedthrough input may not have been computed yet at this evaluation: not read.
+    if (feedthrough_) y.noalias() += sys_.D * AsVector(ctx.input(0));
+  }
+
+  void CalcDerivatives(Context& ctx) override {
+    VecMap xdot = AsVector(ctx.derivatives());
+    xdot.noalias() = sys_.A * AsVector(ctx.state());
+    xdot.noalias() += sys_.B * AsVector(ctx.input(0));
+  }
+
+ private:
+  int num_states_declared() const { return static_cast<int>(sys_.A.rows()); }
+
+  LinearRealization sys_;
+  Eigen::VectorXd initial_;
+  bool feedthrough_ = false;
+};
+
+// ---- TransferFcn ----
+//
+//   in (width 1; feedthrough iff deg num = deg den) -> [ num(s)/den(s) ] -> out (width 1)
+class TransferFcn : public LinearSystemBlock {
+ public:
+  explicit TransferFcn(const BlockParams& p)
+      : TransferFcn(RealizeTransferFunction(p.Vector("num"), p.Vector("den"), "num", "den")) {}
+
+ private:
+  explicit TransferFcn(LinearRealization sys)
+      : LinearSystemBlock(sys, Eigen::VectorXd::Zero(sys.A.rows())) {}
+};
+
+BlockTypeInfo TransferFcnInfo() {
+  BlockTypeInfo info;
+  info.name = "TransferFcn";
+  info.family = "Continuous";
+  info.description =
+      "A single-input single-output transfer function num(s)/den(s), coefficients in descending "
+      "powers of s. It must be proper (deg num <= deg den; leading zeros of num do not count). "
+      "It is realised in controllable canonical form (balanced by powers of two) with deg den "
+      "states starting at zero; the input is direct feedthrough only when deg num = deg den, "
+      "and a transfer function of degree 0 is a pure gain without states.";
+  info.params = {
+      {"num", ParamKind::kVector, "", true, "", "numerator coefficients, descending powers of s",
+       false},
+      {"den", ParamKind::kVector, "", true, "",
+       "denominator coefficients, descending powers of s; the first must not be zero", false},
+  };
+  info.inputs = {{"in", "1", "when deg num = deg den", "u"}};
+  info.outputs = {{"out", "1", "", "y, with Y(s) = num(s)/den(s) U(s)"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<TransferFcn>(p); };
+  return info;
+}
+
+// ---- StateSpace ----
+//
+//   in (width m; feedthrough iff D != 0) -> [ x' = Ax + Bu, y = Cx + Du ] -> out (width p)
+
+// Reads matrix parameter `name`, which must have `rows` rows and `cols` columns (-1: any). A
+// flat list reads as one row, or as one column when only that fits; a scalar is 1x1.
+Eigen::MatrixXd ReadShaped(const BlockParams& p, const std::string& name, int rows, int cols,
+                           const std::string& rule) {
+  const Value& v = p.Numeric(name);
+  Eigen::MatrixXd m = v.matrix();
+  if (v.is_vector()) {
+    Eigen::MatrixXd row = m.transpose();
+    bool row_fits = (rows < 0 || rows == 1) && (cols < 0 || cols == row.cols());
+    m = row_fits ? row : m;
+  }
+  bool fits = (rows < 0 || m.rows() == rows) && (cols < 0 || m.cols() == cols);
+  if (!fits) {
+    std::string want = (rows < 0 ? std::string("?") : std::to_string(rows)) + "x" +
+                       (cols < 0 ? std::string("?") : std::to_string(cols));
+    throw ParamError(name, "expected a " + want + " matrix (" + rule + "), got " + v.ShapeName());
+  }
+  return m;
+}
+
+LinearRealization ReadStateSpace(const BlockParams& p) {
+  LinearRealization sys;
+  const Value& a = p.Numeric("A");
+  if (a.rows() != a.cols() || a.is_vector())
+    throw ParamError("A", "expected a square n x n matrix, got " + a.ShapeName());
+  const int n = a.rows();
+  sys.A = a.matrix();
+  sys.B = ReadShaped(
+      p, "B", n, -1,
+      "n x m: one row per state, A being " + std::to_string(n) + "x" + std::to_string(n));
+  const int m = static_cast<int>(sys.B.cols());
+  sys.C = ReadShaped(p, "C", -1, n, "p x n: one column per state");
+  const int rows = static_cast<int>(sys.C.rows());
+  const Value& d = p.Numeric("D");
+  if (d.is_scalar() && d.scalar() == 0) {
+    sys.D = Eigen::MatrixXd::Zero(rows, m);  // D: 0 means no feedthrough, whatever the shape
+  } else {
+    sys.D =
+        ReadShaped(p, "D", rows, m,
+                   "p x m: one row per output (rows of C), one column per input (columns of B)");
+  }
+  return sys;
+}
+
+Eigen::VectorXd StateSpaceInitial(const BlockParams& p, int n) {
+  bool scalar = false;
+  Eigen::VectorXd v = ScalarOrVector(p, "initial", &scalar);
+  if (scalar) return Eigen::VectorXd::Constant(n, v[0]);
+  if (v.size() != n)
+    throw ParamError("initial", "expected " + std::to_string(n) +
+                                    " initial states (one per row "
+                                    "of A), got " +
+                                    std::to_string(v.size()));
+  return v;
+}
+
+class StateSpace : public LinearSystemBlock {
+ public:
+  explicit StateSpace(const BlockParams& p) : StateSpace(p, ReadStateSpace(p)) {}
+
+ private:
+  StateSpace(const BlockParams& p, LinearRealization sys)
+      : LinearSystemBlock(sys, StateSpaceInitial(p, static_cast<int>(sys.A.rows()))) {}
+};
+
+BlockTypeInfo StateSpaceInfo() {
+  BlockTypeInfo info;
+  info.name = "StateSpace";
+  info.family = "Continuous";
+  info.description =
+      "A linear time-invariant system x' = Ax + Bu, y = Cx + Du with n states, m inputs and p "
+      "outputs: A is n x n, B n x m, C p x n, D p x m (a scalar is a 1x1 matrix, a flat list a "
+      "row, or a column where only that fits; D: 0 means zeros of the right shape). The input "
+      "is direct feedthrough when D has a nonzero entry. `initial` is x at the start (a scalar "
+      "applies to every state).";
+  info.params = {
+      {"A", ParamKind::kMatrix, "", true, "", "state matrix, n x n", false},
+      {"B", ParamKind::kMatrix, "", true, "", "input matrix, n x m", false},
+      {"C", ParamKind::kMatrix, "", true, "", "output matrix, p x n", false},
+      {"D", ParamKind::kMatrix, "", true, "", "feedthrough matrix, p x m", false},
+      {"initial", ParamKind::kNumeric, "0", false, "", "initial state x(0), n values or a scalar",
+       false},
+  };
+  info.inputs = {{"in", "m (columns of B)", "when D != 0", "u"}};
+  info.outputs = {{"out", "p (rows of C)", "", "y"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<StateSpace>(p); };
+  return info;
+}
+
+// ---- PadeDelay ----
+//
+//   in (width 1; feedthrough) -> [ Pade approximant of exp(-s*delay) ] -> out (width 1)
+
+double Factorial(int k) {
+  double f = 1;
+  for (int i = 2; i <= k; ++i) f *= i;
+  return f;
+}
+
+// The order-n Pade approximant of exp(-s*T): coefficient of s^k in the numerator is
+// (2n-k)! n! / ((2n)! k! (n-k)!) (-T)^k, in the denominator the same with +T. Returned in
+// descending powers of s.
+void PadeCoefficients(double delay, int order, Eigen::VectorXd* num, Eigen::VectorXd* den) {
+  const int n = order;
+  num->resize(n + 1);
+  den->resize(n + 1);
+  for (int k = 0; k <= n; ++k) {
+    double c = Factorial(2 * n - k) * Factorial(n) /
+               (Factorial(2 * n) * Factorial(k) * Factorial(n - k)) * std::pow(delay, k);
+    (*den)[n - k] = c;
+    (*num)[n - k] = (k % 2 == 0) ? c : -c;
+  }
+}
+
+class PadeDelay : public LinearSystemBlock {
+ public:
+  explicit PadeDelay(const BlockParams& p) : PadeDelay(Delay(p), Order(p)) {}
+
+ private:
+  PadeDelay(double delay, int order)
+      : LinearSystemBlock(Realize(delay, order), Eigen::VectorXd::Zero(delay > 0 ? order : 0)) {}
+
+  static double Delay(const BlockParams& p) {
+    double d = p.Scalar("delay");
+    if (!(d >= 0)) throw ParamError("delay", "a delay must not be negative, got " + Fmt(d));
+    return d;
+  }
+  static int Order(const BlockParams& p) {
+    int n = p.Integer("order");
+    if (n < 1 || n > 10)
+      throw ParamError("order", "the order must be from 1 to 10, got " + std::to_string(n));
+    return n;
+  }
+  static LinearRealization Realize(double delay, int order) {
+    if (delay == 0) {  // exp(0) = 1: a pass-through without states
+      LinearRealization sys;
+      sys.A.resize(0, 0);
+      sys.B.resize(0, 1);
+      sys.C.resize(1, 0);
+      sys.D = Eigen::MatrixXd::Ones(1, 1);
+      return sys;
+    }
+    Eigen::VectorXd num, den;
+    PadeCoefficients(delay, order, &num, &den);
+    return RealizeTransferFunction(num, den, "delay", "delay");
+  }
+};
+
+BlockTypeInfo PadeDelayInfo() {
+  BlockTypeInfo info;
+  info.name = "PadeDelay";
+  info.family = "Continuous";
+  info.description =
+      "The Pade approximant of a delay, exp(-s*delay), of the given order, as a transfer "
+      "function: the coefficient of s^k is (2n-k)! n! / ((2n)! k! (n-k)!) (-delay)^k in the "
+      "numerator and the same with +delay in the denominator, so order 1 is "
+      "(1 - s*delay/2)/(1 + s*delay/2). It has `order` states starting at zero and is direct "
+      "feedthrough (its high-frequency gain is (-1)^order); delay 0 is a pass-through.";
+  info.params = {
+      {"delay", ParamKind::kScalar, "", true, "s", "the delay approximated, >= 0", false},
+      {"order", ParamKind::kInteger, "1", false, "", "order of the approximant, 1 to 10", false},
+  };
+  info.inputs = {{"in", "1", "yes", "u"}};
+  info.outputs = {{"out", "1", "", "u delayed, approximately"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<PadeDelay>(p); };
+  return info;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Integrator
+//
+//   in (inherited or 1; not feedthrough) -> [ x' = u, lower <= x <= upper ] -> out (width of
+//   `initial` if a vector, else inherited; width 1 when nothing else decides)
+//
+// With a finite limit, x is held at it while u pushes outwards. With zero_crossing, each element
+// has a mode (free, at upper, at lower) frozen between major steps and two ZC functions:
+//   free:     x - upper (rising: hold at upper),  x - lower (falling: hold at lower)
+//   held:     u (crossing back inwards: free),    a constant 1
+// At the located crossing the state is set exactly to the limit. Without zero_crossing the
+// limits act directly: x' = 0 at or beyond a limit while u pushes outwards, the output clamped.
+class Integrator : public Block {
+ public:
+  explicit Integrator(const BlockParams& p) {
+    initial_ = ScalarOrVector(p, "initial", &scalar_initial_);
+    upper_ = p.Scalar("upper");
+    lower_ = p.Scalar("lower");
+    if (upper_ == -kInfinity) throw ParamError("upper", "the upper limit must not be -.inf");
+    if (lower_ == kInfinity) throw ParamError("lower", "the lower limit must not be .inf");
+    if (lower_ > upper_)
+      throw ParamError(
+          "lower", "the lower limit " + Fmt(lower_) + " is above the upper limit " + Fmt(upper_));
+    limited_ = std::isfinite(upper_) || std::isfinite(lower_);
+    use_modes_ = limited_ && p.Bool("zero_crossing");
+    DeclareInput("in", kInheritedWidth, /*direct_feedthrough=*/false);
+    DeclareOutput("out", scalar_initial_ ? kInheritedWidth : static_cast<int>(initial_.size()));
+    DeclareSampleTime(SampleTime::Continuous());
+  }
+
+  void PropagateWidths(WidthContext& ctx) override {
+    PropagateElementwise(ctx);
+    if (ctx.stage() == WidthContext::Stage::kDefault && ctx.output_width(0) == kInheritedWidth) {
+      ctx.SetOutputWidth(0, 1);
+      if (ctx.input_width(0) == kInheritedWidth) ctx.SetInputWidth(0, 1);
+    }
+  }
+
+  void Setup() override {
+    width_ = ResolvedWidth(*this, "Integrator");
+    DeclareContinuousStates(width_, IndexedNames("x", width_));
+    if (use_modes_) DeclareZeroCrossings(2 * width_);
+    mode_.assign(width_, Mode::kFree);
+  }
+
+  void Start(Context& ctx) override {
+    std::span<double> x = ctx.mutable_state();
+    for (int i = 0; i < width_; ++i)
+      x[i] = std::clamp(scalar_initial_ ? initial_[0] : initial_[i], lower_, upper_);
+    std::fill(mode_.begin(), mode_.end(), Mode::kFree);
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<const double> x = ctx.state();
+    std::span<double> y = ctx.output(0);
+    for (int i = 0; i < width_; ++i) {
+      if (use_modes_) {
+        y[i] = mode_[i] == Mode::kUpper ? upper_ : mode_[i] == Mode::kLower ? lower_ : x[i];
+      } else {
+        y[i] = limited_ ? std::clamp(x[i], lower_, upper_) : x[i];
+      }
+    }
+  }
+
+  void CalcDerivatives(Context& ctx) override {
+    std::span<const double> x = ctx.state();
+    std::span<const double> u = ctx.input(0);
+    std::span<double> xdot = ctx.derivatives();
+    const bool broadcast = u.size() == 1;
+    for (int i = 0; i < width_; ++i) {
+      const double ui = u[broadcast ? 0 : i];
+      bool held;
+      if (use_modes_) {
+        held = mode_[i] != Mode::kFree;
+      } else {
+        held = (x[i] >= upper_ && ui > 0) || (x[i] <= lower_ && ui < 0);
+      }
+      xdot[i] = held ? 0 : ui;
+    }
+  }
+
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+    std::span<const double> x = ctx.state();
+    std::span<const double> u = ctx.input(0);
+    const bool broadcast = u.size() == 1;
+    for (int i = 0; i < width_; ++i) {
+      if (mode_[i] == Mode::kFree) {
+        g[2 * i] = std::isfinite(upper_) ? x[i] - upper_ : -1;
+        g[2 * i + 1] = std::isfinite(lower_) ? x[i] - lower_ : 1;
+      } else {
+        g[2 * i] = u[broadcast ? 0 : i];
+        g[2 * i + 1] = 1;
+      }
+    }
+  }
+
+  // At every major step the modes follow the state and the input. A state at a limit with an
+  // input of exactly zero is held: a free state sitting on its limit would give a ZC function
+  // that is zero where the solver restarts, and the solver reports no root there.
+  bool UpdateModes(Context& ctx) override {
+    if (!use_modes_) return false;
+    std::span<const double> x = ctx.state();
+    std::span<const double> u = ctx.input(0);
+    const bool broadcast = u.size() == 1;
+    bool changed = false;
+    for (int i = 0; i < width_; ++i) {
+      const double ui = u[broadcast ? 0 : i];
+      Mode m = mode_[i];
+      switch (m) {
+        case Mode::kFree:
+          if (x[i] >= upper_ && ui >= 0) {
+            m = Mode::kUpper;
+          } else if (x[i] <= lower_ && ui <= 0) {
+            m = Mode::kLower;
+          }
+          break;
+        case Mode::kUpper:
+          if (ui < 0) m = Mode::kFree;
+          break;
+        case Mode::kLower:
+          if (ui > 0) m = Mode::kFree;
+          break;
+      }
+      changed |= m != mode_[i];
+      mode_[i] = m;
+    }
+    return changed;
+  }
+
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+    if (!use_modes_) return;
+    std::span<double> x = ctx.mutable_state();
+    for (int i = 0; i < width_; ++i) {
+      const int d_first = directions[2 * i], d_second = directions[2 * i + 1];
+      switch (mode_[i]) {
+        case Mode::kFree:
+          if (d_first > 0) {
+            mode_[i] = Mode::kUpper;
+            x[i] = upper_;
+          } else if (d_second < 0) {
+            mode_[i] = Mode::kLower;
+            x[i] = lower_;
+          }
+          break;
+        case Mode::kUpper:
+          if (d_first < 0) mode_[i] = Mode::kFree;
+          break;
+        case Mode::kLower:
+          if (d_first > 0) mode_[i] = Mode::kFree;
+          break;
+      }
+    }
+  }
+
+ private:
+  enum class Mode : char { kFree, kUpper, kLower };
+
+  Eigen::VectorXd initial_;
+  bool scalar_initial_ = true;
+  double upper_ = kInfinity, lower_ = -kInfinity;
+  bool limited_ = false;
+  bool use_modes_ = false;
+  int width_ = 0;
+  std::vector<Mode> mode_;
+};
+
+BlockTypeInfo IntegratorInfo() {
+  BlockTypeInfo info;
+  info.name = "Integrator";
+  info.family = "Continuous";
+  info.description =
+      "x' = u, out = x, elementwise. With a finite `upper` or `lower`, the state is held at the "
+      "limit while the input pushes it outwards and released when the input turns back (ZC: "
+      "the crossing is located and the state set exactly to the limit). The width is that of "
+      "`initial` when it is a vector, else inherited, and 1 when nothing else decides (a loop of "
+      "integrators and gains). An initial state outside the limits starts at the nearer limit.";
+  info.params = {
+      {"initial", ParamKind::kNumeric, "0", false, "", "x at the start: a scalar or a vector",
+       false},
+      {"upper", ParamKind::kScalar, ".inf", false, "", "upper limit of the state", true},
+      {"lower", ParamKind::kScalar, "-.inf", false, "", "lower limit of the state", true},
+      ZeroCrossingParam(),
+  };
+  info.inputs = {{"in", "inherited", "no", "u, the derivative of the state"}};
+  info.outputs = {{"out", "width of initial, or inherited", "", "x"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<Integrator>(p); };
+  return info;
+}
+
+// ---------------------------------------------------------------------------------------------
+// PID
+//
+//   in (width 1; feedthrough when P != 0 or D != 0) -> [ P + I/s + D*N*s/(s+N) ] -> out (1)
+//
+// Parallel form on the error e at `in`, two states: the integrator z_i (z_i' = I e, starting at
+// `initial`) and the derivative filter z_d (z_d' = N (D e - z_d), starting at 0, so the
+// derivative term N (D e - z_d) is D N s/(s+N) e). Unclamped output v = P e + z_i + N(D e - z_d).
+// With finite limits the output is v clamped to [lower, upper], and the integrator stops while
+// the output is saturated and I e would drive it further in (clamping anti-windup). With
+// zero_crossing the saturation (none, upper, lower) and the stop are modes frozen between major
+// steps, with ZC functions v - upper, v - lower and, while saturated, I e.
+class Pid : public Block {
+ public:
+  explicit Pid(const BlockParams& p)
+      : p_(p.Scalar("P")),
+        i_(p.Scalar("I")),
+        d_(p.Scalar("D")),
+        n_(p.Scalar("N")),
+        initial_(p.Scalar("initial")),
+        upper_(p.Scalar("upper")),
+        lower_(p.Scalar("lower")) {
+    if (!(n_ > 0))
+      throw ParamError("N", "the filter coefficient N must be positive, got " + Fmt(n_));
+    if (upper_ == -kInfinity) throw ParamError("upper", "the upper limit must not be -.inf");
+    if (lower_ == kInfinity) throw ParamError("lower", "the lower limit must not be .inf");
+    if (lower_ > upper_)
+      throw ParamError(
+          "lower", "the lower limit " + Fmt(lower_) + " is above the upper limit " + Fmt(upper_));
+    limited_ = std::isfinite(upper_) || std::isfinite(lower_);
+    use_modes_ = limited_ && p.Bool("zero_crossing");
+    DeclareInput("in", 1, /*direct_feedthrough=*/p_ != 0 || d_ != 0);
+    DeclareOutput("out", 1);
+    DeclareSampleTime(SampleTime::Continuous());
+  }
+
+  void Setup() override {
+    DeclareContinuousStates(2, {"integrator", "filter"});
+    if (use_modes_) DeclareZeroCrossings(3);
+  }
+
+  void Start(Context& ctx) override {
+    std::span<double> x = ctx.mutable_state();
+    x[0] = initial_;
+    x[1] = 0;
+    saturation_ = Saturation::kNone;
+    stopped_ = false;
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    const double v = Unclamped(ctx);
+    double y = v;
+    if (use_modes_) {
+      if (saturation_ == Saturation::kUpper) y = upper_;
+      if (saturation_ == Saturation::kLower) y = lower_;
+    } else if (limited_) {
+      y = std::clamp(v, lower_, upper_);
+    }
+    ctx.output(0)[0] = y;
+  }
+
+  void CalcDerivatives(Context& ctx) override {
+    const double e = ctx.input_scalar(0);
+    std::span<const double> x = ctx.state();
+    std::span<double> xdot = ctx.derivatives();
+    const double ie = i_ * e;
+    bool stop;
+    if (use_modes_) {
+      stop = stopped_;
+    } else if (limited_) {
+      const double v = Unclamped(ctx);
+      stop = (v >= upper_ && ie > 0) || (v <= lower_ && ie < 0);
+    } else {
+      stop = false;
+    }
+    xdot[0] = stop ? 0 : ie;
+    xdot[1] = n_ * (d_ * e - x[1]);
+  }
+
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+    const double v = Unclamped(ctx);
+    g[0] = std::isfinite(upper_) ? v - upper_ : -1;
+    g[1] = std::isfinite(lower_) ? v - lower_ : 1;
+    g[2] = saturation_ == Saturation::kNone ? 1 : i_ * ctx.input_scalar(0);
+  }
+
+  // Modes follow the values at every major step; exactly on a boundary the mode is kept (the
+  // located crossing decided it), except that a saturated output stops the integrator even for
+  // a zero integrator input, so that the start of a wind-up cannot be missed.
+  bool UpdateModes(Context& ctx) override {
+    if (!use_modes_) return false;
+    const double v = Unclamped(ctx);
+    Saturation s = saturation_;
+    if (v > upper_) {
+      s = Saturation::kUpper;
+    } else if (v < lower_) {
+      s = Saturation::kLower;
+    } else if (v != upper_ && v != lower_) {
+      s = Saturation::kNone;
+    }
+    const bool stopped = StopFor(s, i_ * ctx.input_scalar(0));
+    const bool changed = s != saturation_ || stopped != stopped_;
+    saturation_ = s;
+    stopped_ = stopped;
+    return changed;
+  }
+
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+    if (!use_modes_) return;
+    switch (saturation_) {
+      case Saturation::kNone:
+        if (directions[0] > 0) saturation_ = Saturation::kUpper;
+        if (directions[1] < 0) saturation_ = Saturation::kLower;
+        break;
+      case Saturation::kUpper:
+        if (directions[0] < 0) saturation_ = Saturation::kNone;
+        break;
+      case Saturation::kLower:
+        if (directions[1] > 0) saturation_ = Saturation::kNone;
+        break;
+    }
+    const double ie = i_ * ctx.input_scalar(0);
+    if (saturation_ == Saturation::kNone) {
+      stopped_ = false;
+    } else if (directions[2] != 0) {
+      // I e crossed zero while saturated: outwards stops the integrator, inwards releases it.
+      const int outwards = saturation_ == Saturation::kUpper ? 1 : -1;
+      stopped_ = directions[2] == outwards;
+    } else {
+      stopped_ = StopFor(saturation_, ie);
+    }
+  }
+
+ private:
+  enum class Saturation : char { kNone, kUpper, kLower };
+
+  bool StopFor(Saturation s, double ie) const {
+    return (s == Saturation::kUpper && ie >= 0) || (s == Saturation::kLower && ie <= 0);
+  }
+
+  // v = P e + z_i + N (D e - z_d): the output before the limits.
+  double Unclamped(const Context& ctx) const {
+    std::span<const double> x = ctx.state();
+    // A non-feedthrough input (P = D = 0) may not be computed yet; it is not needed then.
+    const double e = (p_ != 0 || d_ != 0) ? ctx.input_scalar(0) : 0;
+    return p_ * e + x[0] + n_ * (d_ * e - x[1]);
+  }
+
+  double p_, i_, d_, n_, initial_, upper_, lower_;
+  bool limited_ = false;
+  bool use_modes_ = false;
+  Saturation saturation_ = Saturation::kNone;
+  bool stopped_ = false;
+};
+
+BlockTypeInfo PidInfo() {
+  BlockTypeInfo info;
+  info.name = "PID";
+  info.family = "Continuous";
+  info.description =
+      "A PID controller in parallel form, P + I/s + D*N*s/(s+N), on the error at `in`. "
+      "`initial` is the integrator's start; the derivative filter's state starts at 0 "
+      "(Simulink's default). With a finite `upper` or `lower` the output is clamped to the "
+      "limits, and while it is saturated and the error would drive it further in, the "
+      "integrator stops (clamping anti-windup); with zero_crossing the saturation and the stop "
+      "are modes changed at located crossings of the unclamped output and of I*e.";
+  info.params = {
+      {"P", ParamKind::kScalar, "1", false, "", "proportional gain", false},
+      {"I", ParamKind::kScalar, "0", false, "", "integral gain", false},
+      {"D", ParamKind::kScalar, "0", false, "", "derivative gain", false},
+      {"N", ParamKind::kScalar, "100", false, "rad/s", "derivative filter coefficient, > 0", false},
+      {"initial", ParamKind::kScalar, "0", false, "", "the integrator's initial output", false},
+      {"upper", ParamKind::kScalar, ".inf", false, "", "upper output limit", true},
+      {"lower", ParamKind::kScalar, "-.inf", false, "", "lower output limit", true},
+      ZeroCrossingParam(),
+  };
+  info.inputs = {{"in", "1", "when P != 0 or D != 0", "e, the error"}};
+  info.outputs = {{"out", "1", "", "the control, clamped to [lower, upper]"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<Pid>(p); };
+  return info;
+}
+
+// ---------------------------------------------------------------------------------------------
+// TransportDelay
+//
+//   in (inherited; not feedthrough unless delay = 0) -> [ y(t) = u(t - delay) ] -> out (same;
+//   width of `initial` if a vector; width 1 when nothing else decides)
+//
+// The past of the input is kept as (t, u) entries recorded in CompleteMajorStep, and read back
+// with linear interpolation. The solver never steps further than the delay, so every value it
+// asks for lies in the recorded past, or (within one step) just beyond its end, where the last
+// two entries are extrapolated. The solver may also evaluate up to one step before the last
+// entry, so the history keeps a window of two delays and is pruned beyond it: its length is
+// bounded by the delay over the step size, not by the length of the run.
+
+std::atomic<std::size_t> g_peak_history{0};
+
+class TransportDelay : public Block {
+ public:
+  explicit TransportDelay(const BlockParams& p) : delay_(p.Scalar("delay")) {
+    if (!(delay_ >= 0))
+      throw ParamError("delay", "a delay must not be negative, got " + Fmt(delay_));
+    initial_ = ScalarOrVector(p, "initial", &scalar_initial_);
+    DeclareInput("in", kInheritedWidth, /*direct_feedthrough=*/delay_ == 0);
+    DeclareOutput("out", scalar_initial_ ? kInheritedWidth : static_cast<int>(initial_.size()));
+    if (delay_ > 0) {
+      DeclareSampleTime(SampleTime::Continuous());
+      DeclareMaxStep(delay_);
+    }
+  }
+
+  void PropagateWidths(WidthContext& ctx) override {
+    PropagateElementwise(ctx);
+    if (ctx.stage() == WidthContext::Stage::kDefault && ctx.output_width(0) == kInheritedWidth) {
+      ctx.SetOutputWidth(0, 1);
+      if (ctx.input_width(0) == kInheritedWidth) ctx.SetInputWidth(0, 1);
+    }
+  }
+
+  void Setup() override {
+    width_ = ResolvedWidth(*this, "TransportDelay");
+    if (scalar_initial_) initial_ = Eigen::VectorXd::Constant(width_, initial_[0]);
+    Reserve(64);
+  }
+
+  void Start(Context& ctx) override {
+    head_ = 0;
+    size_ = 0;
+    start_ = ctx.time();
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<double> y = ctx.output(0);
+    if (delay_ == 0) {
+      std::span<const double> u = ctx.input(0);
+      for (int i = 0; i < width_; ++i) y[i] = u[u.size() == 1 ? 0 : i];
+      return;
+    }
+    const double t = ctx.time();
+    if (t < start_ + delay_ || size_ == 0) {
+      std::copy(initial_.data(), initial_.data() + width_, y.begin());
+      return;
+    }
+    Lookup(std::max(t - delay_, start_), y);
+  }
+
+  void CompleteMajorStep(Context& ctx) override {
+    if (delay_ > 0) Record(ctx.time(), ctx.input(0));
+  }
+
+  double NextTimeEvent(const Context& ctx) const override {
+    // The output jumps from `initial` to u(start) at start + delay.
+    return delay_ > 0 && ctx.time() < start_ + delay_ ? start_ + delay_ : kInfinity;
+  }
+
+  std::size_t history_size() const { return size_; }
+
+ private:
+  double& time_at(std::size_t k) { return times_[(head_ + k) % capacity_]; }
+  double time_at(std::size_t k) const { return times_[(head_ + k) % capacity_]; }
+  double* value_at(std::size_t k) { return &values_[((head_ + k) % capacity_) * width_]; }
+  const double* value_at(std::size_t k) const {
+    return &values_[((head_ + k) % capacity_) * width_];
+  }
+
+  void Reserve(std::size_t capacity) {
+    std::vector<double> times(capacity), values(capacity * width_);
+    for (std::size_t k = 0; k < size_; ++k) {
+      times[k] = time_at(k);
+      std::copy(value_at(k), value_at(k) + width_, &values[k * width_]);
+    }
+    times_.swap(times);
+    values_.swap(values);
+    capacity_ = capacity;
+    head_ = 0;
+  }
+
+  void Record(double t, std::span<const double> u) {
+    const bool broadcast = u.size() == 1;
+    // A step back in time (the run went back): forget what lies after it.
+    while (size_ > 0 && time_at(size_ - 1) > t) --size_;
+    if (size_ > 0 && time_at(size_ - 1) == t) {
+      const double* last = value_at(size_ - 1);
+      bool same = true;
+      for (int i = 0; i < width_; ++i) same &= last[i] == u[broadcast ? 0 : i];
+      if (same) return;
+      // Several events at one instant: keep the value before and the latest value after.
+      if (size_ >= 2 && time_at(size_ - 2) == t) --size_;
+    }
+    if (size_ == capacity_) Reserve(2 * capacity_);
+    time_at(size_) = t;
+    double* slot = value_at(size_);
+    for (int i = 0; i < width_; ++i) slot[i] = u[broadcast ? 0 : i];
+    ++size_;
+    // Keep one entry at or before t - 2 delay (a bracket for the oldest time still asked for).
+    const double horizon = t - 2 * delay_;
+    while (size_ >= 2 && time_at(1) <= horizon) {
+      head_ = (head_ + 1) % capacity_;
+      --size_;
+    }
+    std::size_t peak = g_peak_history.load(std::memory_order_relaxed);
+    while (size_ > peak && !g_peak_history.compare_exchange_weak(peak, size_)) {
+    }
+  }
+
+  // u(tau): linear interpolation; before the first entry its value; beyond the last, the last
+  // two entries extrapolated by at most their own spacing.
+  void Lookup(double tau, std::span<double> y) const {
+    // k: the last entry with time <= tau (right-continuous at a jump).
+    std::size_t lo = 0, hi = size_;
+    while (lo < hi) {
+      std::size_t mid = (lo + hi) / 2;
+      if (time_at(mid) <= tau) {
+        lo = mid + 1;
+      } else {
+        hi = mid;
+      }
+    }
+    if (lo == 0) {
+      std::copy(value_at(0), value_at(0) + width_, y.begin());
+      return;
+    }
+    const std::size_t k = lo - 1;
+    std::size_t k0 = k, k1 = k + 1;
+    double frac;
+    if (k + 1 < size_) {
+      frac = (tau - time_at(k)) / (time_at(k + 1) - time_at(k));
+    } else if (k >= 1 && time_at(k) > time_at(k - 1) && tau > time_at(k)) {
+      k0 = k - 1;
+      k1 = k;
+      const double dt = time_at(k) - time_at(k - 1);
+      frac = 1 + std::min((tau - time_at(k)) / dt, 1.0);
+    } else {
+      std::copy(value_at(k), value_at(k) + width_, y.begin());
+      return;
+    }
+    const double* a = value_at(k0);
+    const double* b = value_at(k1);
+    for (int i = 0; i < width_; ++i) y[i] = a[i] + frac * (b[i] - a[i]);
+  }
+
+  double delay_;
+  Eigen::VectorXd initial_;
+  bool scalar_initial_ = true;
+  int width_ = 0;
+  double start_ = 0;
+  // The history, a ring buffer of capacity_ entries: times_[k], values_[k * width_ ...].
+  std::vector<double> times_, values_;
+  std::size_t capacity_ = 0, head_ = 0, size_ = 0;
+};
+
+BlockTypeInfo TransportDelayInfo() {
+  BlockTypeInfo info;
+  info.name = "TransportDelay";
+  info.family = "Continuous";
+  info.description =
+      "y(t) = u(t - delay), and `initial` before t = start + delay (that instant is a time "
+      "event). The input's past is recorded at every major step and interpolated linearly; the "
+      "variable-step solvers never step further than the delay, and the history covers two "
+      "delays, so its memory is bounded by the delay, not by the run. The input is not direct "
+      "feedthrough (delay 0 is a pass-through, which is). Elementwise on vectors.";
+  info.params = {
+      {"delay", ParamKind::kScalar, "", true, "s", "the delay, >= 0", false},
+      {"initial", ParamKind::kNumeric, "0", false, "",
+       "output before start + delay: a scalar or a vector", false},
+  };
+  info.inputs = {{"in", "inherited", "no (yes when delay = 0)", "u"}};
+  info.outputs = {{"out", "as in", "", "u(t - delay)"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<TransportDelay>(p); };
+  return info;
+}
+
+}  // namespace
+
+std::size_t TransportDelayPeakHistoryForTesting() { return g_peak_history.load(); }
+void ResetTransportDelayPeakHistoryForTesting() { g_peak_history.store(0); }
+
+WIRESIM_REGISTER_BLOCK(IntegratorInfo);
+WIRESIM_REGISTER_BLOCK(TransferFcnInfo);
+WIRESIM_REGISTER_BLOCK(StateSpaceInfo);
+WIRESIM_REGISTER_BLOCK(PidInfo);
+WIRESIM_REGISTER_BLOCK(PadeDelayInfo);
+WIRESIM_REGISTER_BLOCK(TransportDelayInfo);
+
+}  // namespace wiresim

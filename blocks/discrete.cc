@@ -1,0 +1,166 @@
+// The Discrete family: ZeroOrderHold and UnitDelay, each at its own sample time (hits at
+// k * sample_time). Both are elementwise on vectors.
+
+#include <algorithm>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "engine/block.h"
+#include "engine/block_registry.h"
+#include "engine/params.h"
+#include "engine/value.h"
+
+namespace wiresim {
+namespace {
+
+// The width of output 0, read in Setup(): the compiler has fixed every width by then.
+int ResolvedWidth(const Block& b, const char* type) {
+  int w = b.outputs().at(0).width;
+  if (w < 1) throw std::logic_error(std::string(type) + ": Setup() before its width is known");
+  return w;
+}
+
+// ---- ZeroOrderHold ----
+//
+//   in (inherited; feedthrough) -> [ sample at k*sample_time, hold ] -> out (same width)
+//
+// At its sample hits the output is the input; in between, the input of the last hit.
+class ZeroOrderHold : public Block {
+ public:
+  explicit ZeroOrderHold(const BlockParams& p) {
+    DeclareSampleTime(SampleTime::Discrete(p.Scalar("sample_time"), 0, "sample_time"));
+    DeclareInput("in");
+    DeclareOutput("out");
+  }
+
+  void Setup() override { held_.assign(ResolvedWidth(*this, "ZeroOrderHold"), 0.0); }
+
+  void Start(Context& /*ctx*/) override { std::fill(held_.begin(), held_.end(), 0.0); }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<double> y = ctx.output(0);
+    if (ctx.is_sample_hit()) {
+      CopyInput(ctx, y.data());
+    } else {
+      std::copy(held_.begin(), held_.end(), y.begin());
+    }
+  }
+
+  void UpdateDiscrete(Context& ctx) override { CopyInput(ctx, held_.data()); }
+
+ private:
+  void CopyInput(const Context& ctx, double* to) const {
+    std::span<const double> u = ctx.input(0);
+    const bool broadcast = u.size() == 1;
+    for (size_t i = 0; i < held_.size(); ++i) to[i] = u[broadcast ? 0 : i];
+  }
+
+  std::vector<double> held_;
+};
+
+BlockTypeInfo ZeroOrderHoldInfo() {
+  BlockTypeInfo info;
+  info.name = "ZeroOrderHold";
+  info.family = "Discrete";
+  info.description =
+      "Samples its input at every hit k*sample_time and holds it until the next hit: at a hit "
+      "the output is the input of that instant, in between the input of the last hit (0 before "
+      "the first). Elementwise, inherited width.";
+  info.params = {
+      {"sample_time", ParamKind::kScalar, "", true, "s", "the sampling period, > 0", false},
+  };
+  info.inputs = {{"in", "inherited", "yes", "u"}};
+  info.outputs = {{"out", "as in", "", "u sampled and held"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<ZeroOrderHold>(p); };
+  return info;
+}
+
+// ---- UnitDelay ----
+//
+//   in (inherited; not feedthrough) -> [ 1/z ] -> out (width of `initial` if a vector, else
+//   inherited; width 1 when nothing else decides)
+//
+// The output is the input of the previous sample hit: `initial` until the first hit, then at
+// each hit the output changes to what the input was at the hit before.
+class UnitDelay : public Block {
+ public:
+  explicit UnitDelay(const BlockParams& p) {
+    DeclareSampleTime(SampleTime::Discrete(p.Scalar("sample_time"), 0, "sample_time"));
+    const Value& v = p.Numeric("initial");
+    if (v.is_matrix())
+      throw ParamError("initial", "expected a scalar or a vector, got " + v.ShapeName());
+    scalar_initial_ = v.is_scalar();
+    initial_ = v.vector();
+    DeclareInput("in", kInheritedWidth, /*direct_feedthrough=*/false);
+    DeclareOutput("out", scalar_initial_ ? kInheritedWidth : static_cast<int>(initial_.size()));
+  }
+
+  void PropagateWidths(WidthContext& ctx) override {
+    PropagateElementwise(ctx);
+    if (ctx.stage() == WidthContext::Stage::kDefault && ctx.output_width(0) == kInheritedWidth) {
+      ctx.SetOutputWidth(0, 1);
+      if (ctx.input_width(0) == kInheritedWidth) ctx.SetInputWidth(0, 1);
+    }
+  }
+
+  void Setup() override {
+    const int w = ResolvedWidth(*this, "UnitDelay");
+    shown_.assign(w, 0.0);
+    next_.assign(w, 0.0);
+  }
+
+  void Start(Context& /*ctx*/) override {
+    for (size_t i = 0; i < shown_.size(); ++i)
+      shown_[i] = initial_[scalar_initial_ ? 0 : static_cast<Eigen::Index>(i)];
+    next_ = shown_;
+  }
+
+  // Before the hit's outputs: show the input stored at the previous hit.
+  void OnSampleHit(Context& /*ctx*/) override { shown_ = next_; }
+
+  void CalcOutputs(Context& ctx) override {
+    std::copy(shown_.begin(), shown_.end(), ctx.output(0).begin());
+  }
+
+  // After the hit's outputs: store this hit's input for the next one.
+  void UpdateDiscrete(Context& ctx) override {
+    std::span<const double> u = ctx.input(0);
+    const bool broadcast = u.size() == 1;
+    for (size_t i = 0; i < next_.size(); ++i) next_[i] = u[broadcast ? 0 : i];
+  }
+
+ private:
+  Eigen::VectorXd initial_;
+  bool scalar_initial_ = true;
+  std::vector<double> shown_;  // the output: the input of the previous hit
+  std::vector<double> next_;   // the input of the last hit, shown from the next one
+};
+
+BlockTypeInfo UnitDelayInfo() {
+  BlockTypeInfo info;
+  info.name = "UnitDelay";
+  info.family = "Discrete";
+  info.description =
+      "A delay of one sample: at every hit k*sample_time the output becomes the input of the "
+      "previous hit (`initial` until the first hit has passed). The input is not direct "
+      "feedthrough, so a UnitDelay breaks an algebraic loop. Elementwise; the width is that of "
+      "`initial` when it is a vector, else inherited, and 1 when nothing else decides.";
+  info.params = {
+      {"sample_time", ParamKind::kScalar, "", true, "s", "the sampling period, > 0", false},
+      {"initial", ParamKind::kNumeric, "0", false, "",
+       "output until the first hit has passed: a scalar or a vector", false},
+  };
+  info.inputs = {{"in", "inherited", "no", "u"}};
+  info.outputs = {{"out", "width of initial, or inherited", "", "u of the previous hit"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<UnitDelay>(p); };
+  return info;
+}
+
+}  // namespace
+
+WIRESIM_REGISTER_BLOCK(ZeroOrderHoldInfo);
+WIRESIM_REGISTER_BLOCK(UnitDelayInfo);
+
+}  // namespace wiresim
