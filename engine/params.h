@@ -46,7 +46,8 @@ class BlockParams {
       : block_name_(std::move(block_name)), workspace_(workspace) {}
 
   const std::string& block_name() const { return block_name_; }
-  // The workspace of the diagram file that holds the block (Fcn evaluates names in it).
+  // The workspace of the diagram file that holds the block (Fcn evaluates names in it). It lives
+  // only while the block is being constructed: copy what you need, keep no pointer.
   const Workspace& workspace() const { return *workspace_; }
 
   double Scalar(const std::string& name) const;

@@ -1,0 +1,478 @@
+// The compiler proper: a flat diagram -> widths, layout, execution order, algebraic loops.
+#include "engine/compiler.h"
+
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <queue>
+#include <set>
+
+namespace wiresim {
+
+std::vector<std::string> CompiledDiagram::StateNames() const {
+  std::vector<std::string> names;
+  for (size_t b = 0; b < flat.blocks.size(); ++b) {
+    const Block& block = *flat.blocks[b].block;
+    for (int k = 0; k < block.num_states(); ++k) {
+      std::string local = k < static_cast<int>(block.state_names().size())
+                              ? block.state_names()[k]
+                              : (block.num_states() == 1 ? "x" : "x" + std::to_string(k + 1));
+      names.push_back(flat.blocks[b].name + "." + local);
+    }
+  }
+  return names;
+}
+
+namespace {
+
+std::string PortName(const FlatDiagram& d, int block, int port, bool output) {
+  const Block& b = *d.blocks[block].block;
+  return d.blocks[block].name + "." + (output ? b.outputs()[port].name : b.inputs()[port].name);
+}
+
+// ---- wiring checks ----
+
+// Per block and input: the edge that feeds it, or -1.
+std::vector<std::vector<int>> FeedingEdges(const FlatDiagram& d) {
+  std::vector<std::vector<int>> feed(d.blocks.size());
+  for (size_t b = 0; b < d.blocks.size(); ++b) feed[b].assign(d.blocks[b].block->inputs().size(), -1);
+  for (size_t e = 0; e < d.edges.size(); ++e) {
+    const FlatEdge& edge = d.edges[e];
+    int& slot = feed[edge.dst_block][edge.dst_port];
+    if (slot >= 0) {
+      const FlatEdge& first = d.edges[slot];
+      throw DiagramError(edge.loc, "input '" + PortName(d, edge.dst_block, edge.dst_port, false) +
+                                       "' is fed twice: by '" +
+                                       PortName(d, edge.src_block, edge.src_port, true) +
+                                       "' here and by '" +
+                                       PortName(d, first.src_block, first.src_port, true) +
+                                       "' at line " + std::to_string(first.loc.line));
+    }
+    slot = static_cast<int>(e);
+  }
+  return feed;
+}
+
+void CheckUnconnected(FlatDiagram& d, const std::vector<std::vector<int>>& feed) {
+  for (size_t b = 0; b < d.blocks.size(); ++b) {
+    FlatBlock& fb = d.blocks[b];
+    // A top-level Inport is the diagram's own input: it reads 0 (or linearize's input).
+    if (fb.role == StructuralRole::kInport && fb.depth == 0) {
+      InputPort& in = fb.block->mutable_inputs()[0];
+      in.has_default = true;
+      continue;
+    }
+    const auto& inputs = fb.block->inputs();
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      if (feed[b][i] >= 0 || inputs[i].has_default) continue;
+      if (fb.role == StructuralRole::kInport) {
+        throw DiagramError(fb.parent_loc.known() ? fb.parent_loc : fb.loc,
+                           "input '" + fb.name + "' of a subsystem is not connected (give its "
+                           "Inport a 'default' to allow that)");
+      }
+      throw DiagramError(fb.loc, "input '" + fb.name + "." + inputs[i].name + "' of block '" +
+                                     fb.name + "' (" + fb.type + ") is not connected");
+    }
+  }
+}
+
+// ---- widths ----
+
+void PropagateWidths(FlatDiagram& d, const std::vector<std::vector<int>>& feed) {
+  const size_t n = d.blocks.size();
+  std::vector<std::vector<int>> in_w(n), out_w(n);
+  for (size_t b = 0; b < n; ++b) {
+    for (const InputPort& p : d.blocks[b].block->inputs()) in_w[b].push_back(p.width);
+    for (const OutputPort& p : d.blocks[b].block->outputs()) out_w[b].push_back(p.width);
+  }
+  auto edge_pass = [&]() {
+    bool changed = false;
+    for (const FlatEdge& e : d.edges) {
+      int& a = out_w[e.src_block][e.src_port];
+      int& w = in_w[e.dst_block][e.dst_port];
+      if (a != kInheritedWidth && w == kInheritedWidth) {
+        w = a;
+        changed = true;
+      } else if (w != kInheritedWidth && a == kInheritedWidth) {
+        a = w;
+        changed = true;
+      } else if (a != w) {
+        throw DiagramError(e.loc, "width mismatch: '" + PortName(d, e.src_block, e.src_port, true) +
+                                      "' has width " + std::to_string(a) + " but '" +
+                                      PortName(d, e.dst_block, e.dst_port, false) + "' takes " +
+                                      std::to_string(w));
+      }
+    }
+    return changed;
+  };
+  auto block_pass = [&](WidthContext::Stage stage) {
+    bool changed = false;
+    for (size_t b = 0; b < n; ++b) {
+      if (stage == WidthContext::Stage::kDefault) {
+        // Unconnected inputs with a default read a scalar unless told otherwise.
+        for (size_t i = 0; i < in_w[b].size(); ++i)
+          if (feed[b][i] < 0 && in_w[b][i] == kInheritedWidth) {
+            in_w[b][i] = 1;
+            changed = true;
+          }
+      }
+      WidthContext ctx(&in_w[b], &out_w[b], stage);
+      try {
+        d.blocks[b].block->PropagateWidths(ctx);
+      } catch (const WidthError& e) {
+        throw DiagramError(d.blocks[b].loc, "block '" + d.blocks[b].name + "' (" +
+                                                d.blocks[b].type + "): " + e.what());
+      }
+      changed = changed || ctx.changed();
+    }
+    return changed;
+  };
+  auto all_known = [&]() {
+    for (size_t b = 0; b < n; ++b) {
+      for (int w : in_w[b]) if (w == kInheritedWidth) return false;
+      for (int w : out_w[b]) if (w == kInheritedWidth) return false;
+    }
+    return true;
+  };
+  // Strict passes until nothing moves, then one bolder pass, then strict again.
+  for (int guard = 0; guard < 100000; ++guard) {
+    bool changed = edge_pass();
+    changed = block_pass(WidthContext::Stage::kStrict) || changed;
+    if (changed) continue;
+    if (all_known()) break;
+    if (block_pass(WidthContext::Stage::kPartial) || edge_pass()) continue;
+    if (block_pass(WidthContext::Stage::kDefault) || edge_pass()) continue;
+    break;
+  }
+  edge_pass();  // a final consistency check of every wire
+  for (size_t b = 0; b < n; ++b) {
+    for (size_t j = 0; j < out_w[b].size(); ++j) {
+      if (out_w[b][j] != kInheritedWidth) continue;
+      std::string to;
+      for (const FlatEdge& e : d.edges)
+        if (e.src_block == static_cast<int>(b) && e.src_port == static_cast<int>(j))
+          to = " -> '" + PortName(d, e.dst_block, e.dst_port, false) + "'";
+      throw DiagramError(d.blocks[b].loc, "cannot resolve the width of '" +
+                                              PortName(d, b, j, true) + "'" + to +
+                                              ": nothing connected to it fixes a width");
+    }
+    for (size_t i = 0; i < in_w[b].size(); ++i) {
+      if (in_w[b][i] != kInheritedWidth) continue;
+      throw DiagramError(d.blocks[b].loc, "cannot resolve the width of '" +
+                                              PortName(d, b, i, false) + "'");
+    }
+  }
+  for (size_t b = 0; b < n; ++b) {
+    for (size_t i = 0; i < in_w[b].size(); ++i) {
+      if (in_w[b][i] < 1 || in_w[b][i] > 100000000)
+        throw DiagramError(d.blocks[b].loc, "input '" + PortName(d, b, i, false) + "' has width " +
+                                                std::to_string(in_w[b][i]) +
+                                                " (widths go from 1 to 1e8)");
+      d.blocks[b].block->mutable_inputs()[i].width = in_w[b][i];
+    }
+    for (size_t j = 0; j < out_w[b].size(); ++j) {
+      if (out_w[b][j] < 1 || out_w[b][j] > 100000000)
+        throw DiagramError(d.blocks[b].loc, "output '" + PortName(d, b, j, true) + "' has width " +
+                                                std::to_string(out_w[b][j]) +
+                                                " (widths go from 1 to 1e8)");
+      d.blocks[b].block->mutable_outputs()[j].width = out_w[b][j];
+    }
+  }
+}
+
+// ---- ordering ----
+
+// Tarjan's strongly connected components over "output feeds a feedthrough input", iterative.
+std::vector<int> StronglyConnected(const std::vector<std::vector<int>>& adj, int* count) {
+  const int n = static_cast<int>(adj.size());
+  std::vector<int> index(n, -1), low(n, 0), comp(n, -1), stack;
+  std::vector<char> on_stack(n, 0);
+  int next_index = 0, next_comp = 0;
+  for (int root = 0; root < n; ++root) {
+    if (index[root] >= 0) continue;
+    std::vector<std::pair<int, size_t>> work{{root, 0}};
+    index[root] = low[root] = next_index++;
+    stack.push_back(root);
+    on_stack[root] = 1;
+    while (!work.empty()) {
+      auto& [v, k] = work.back();
+      if (k < adj[v].size()) {
+        int w = adj[v][k++];
+        if (index[w] < 0) {
+          index[w] = low[w] = next_index++;
+          stack.push_back(w);
+          on_stack[w] = 1;
+          work.push_back({w, 0});
+        } else if (on_stack[w]) {
+          low[v] = std::min(low[v], index[w]);
+        }
+        continue;
+      }
+      if (low[v] == index[v]) {
+        while (true) {
+          int w = stack.back();
+          stack.pop_back();
+          on_stack[w] = 0;
+          comp[w] = next_comp;
+          if (w == v) break;
+        }
+        ++next_comp;
+      }
+      int done = v;
+      work.pop_back();
+      if (!work.empty()) low[work.back().first] = std::min(low[work.back().first], low[done]);
+    }
+  }
+  *count = next_comp;
+  return comp;
+}
+
+// One cycle inside a component, as "a.out -> b.in1 -> b.out -> a.in", for messages.
+std::string DescribeCycle(const FlatDiagram& d, const std::vector<int>& comp, int c, int start) {
+  std::vector<int> path{start};
+  std::vector<int> via_edge;
+  std::set<int> seen{start};
+  int v = start;
+  for (int guard = 0; guard < static_cast<int>(d.blocks.size()) + 1; ++guard) {
+    int next_edge = -1;
+    for (size_t e = 0; e < d.edges.size(); ++e) {
+      const FlatEdge& edge = d.edges[e];
+      if (edge.src_block != v || comp[edge.dst_block] != c) continue;
+      if (!d.blocks[edge.dst_block].block->inputs()[edge.dst_port].direct_feedthrough) continue;
+      if (edge.dst_block == start || !seen.count(edge.dst_block)) {
+        next_edge = static_cast<int>(e);
+        if (edge.dst_block == start) break;
+      }
+    }
+    if (next_edge < 0) break;
+    via_edge.push_back(next_edge);
+    v = d.edges[next_edge].dst_block;
+    if (v == start) break;
+    seen.insert(v);
+    path.push_back(v);
+  }
+  std::string s;
+  for (int e : via_edge) {
+    const FlatEdge& edge = d.edges[e];
+    s += (s.empty() ? "" : " -> ") + PortName(d, edge.src_block, edge.src_port, true) + " -> " +
+         PortName(d, edge.dst_block, edge.dst_port, false);
+  }
+  return s;
+}
+
+// Orders a loop's blocks and picks the outputs to guess (tear): greedily place a block whose
+// in-loop feedthrough producers are all placed; when none is, place the one with the fewest
+// unplaced producers and guess their outputs.
+AlgebraicLoop PlanLoop(const CompiledDiagram& cd, const std::vector<int>& members,
+                       const std::vector<std::vector<int>>& feed) {
+  const FlatDiagram& d = cd.flat;
+  std::set<int> in_loop(members.begin(), members.end());
+  std::set<int> placed;
+  std::set<int> guessed_signals;
+  AlgebraicLoop loop;
+  auto producers = [&](int b) {
+    std::vector<int> p;
+    const auto& inputs = d.blocks[b].block->inputs();
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      int e = feed[b][i];
+      if (e < 0 || !inputs[i].direct_feedthrough) continue;
+      int src = d.edges[e].src_block;
+      if (in_loop.count(src)) p.push_back(e);
+    }
+    return p;
+  };
+  while (placed.size() < members.size()) {
+    int best = -1;
+    size_t best_missing = SIZE_MAX;
+    for (int b : members) {
+      if (placed.count(b)) continue;
+      size_t missing = 0;
+      for (int e : producers(b)) {
+        int sig = cd.info[d.edges[e].src_block].output_signals[d.edges[e].src_port];
+        if (!placed.count(d.edges[e].src_block) && !guessed_signals.count(sig)) ++missing;
+      }
+      if (missing < best_missing) {
+        best_missing = missing;
+        best = b;
+      }
+    }
+    for (int e : producers(best)) {
+      int sig = cd.info[d.edges[e].src_block].output_signals[d.edges[e].src_port];
+      if (!placed.count(d.edges[e].src_block) && !guessed_signals.count(sig)) {
+        guessed_signals.insert(sig);
+        loop.unknown_signals.push_back(sig);
+        loop.size += cd.signals[sig].width;
+      }
+    }
+    placed.insert(best);
+    loop.order.push_back(best);
+  }
+  return loop;
+}
+
+void Schedule(CompiledDiagram& cd, const std::vector<std::vector<int>>& feed) {
+  const FlatDiagram& d = cd.flat;
+  const int n = static_cast<int>(d.blocks.size());
+  std::vector<std::vector<int>> adj(n);
+  for (const FlatEdge& e : d.edges)
+    if (d.blocks[e.dst_block].block->inputs()[e.dst_port].direct_feedthrough)
+      adj[e.src_block].push_back(e.dst_block);
+  int ncomp = 0;
+  std::vector<int> comp = StronglyConnected(adj, &ncomp);
+  std::vector<std::vector<int>> members(ncomp);
+  for (int b = 0; b < n; ++b) members[comp[b]].push_back(b);
+  // Kahn's algorithm over components, smallest first block first, for a stable order.
+  std::vector<std::set<int>> succ(ncomp);
+  std::vector<int> indegree(ncomp, 0);
+  for (int v = 0; v < n; ++v)
+    for (int w : adj[v])
+      if (comp[v] != comp[w] && succ[comp[v]].insert(comp[w]).second) ++indegree[comp[w]];
+  std::priority_queue<std::pair<int, int>, std::vector<std::pair<int, int>>, std::greater<>> ready;
+  for (int c = 0; c < ncomp; ++c)
+    if (indegree[c] == 0) ready.push({members[c].front(), c});
+  while (!ready.empty()) {
+    int c = ready.top().second;
+    ready.pop();
+    const std::vector<int>& m = members[c];
+    bool self_loop = std::find(adj[m[0]].begin(), adj[m[0]].end(), m[0]) != adj[m[0]].end();
+    if (m.size() == 1 && !self_loop) {
+      cd.schedule.push_back({m[0], -1});
+    } else {
+      if (cd.settings().algebraic_loops == LoopPolicy::kError) {
+        throw DiagramError(d.blocks[m[0]].loc,
+                           "algebraic loop through " + std::to_string(m.size()) + " block" +
+                               (m.size() > 1 ? "s" : "") + ": " +
+                               DescribeCycle(d, comp, c, m[0]) +
+                               " (every block on it has direct feedthrough; set "
+                               "'algebraic_loops: solve' or put a block with state on the loop)");
+      }
+      cd.loops.push_back(PlanLoop(cd, m, feed));
+      cd.schedule.push_back({-1, static_cast<int>(cd.loops.size()) - 1});
+    }
+    for (int s : succ[c])
+      if (--indegree[s] == 0) ready.push({members[s].front(), s});
+  }
+}
+
+// ---- sample times ----
+
+void ResolveSampleTimes(CompiledDiagram& cd, const std::vector<std::vector<int>>& feed) {
+  const FlatDiagram& d = cd.flat;
+  auto rate_of = [&](const SampleTime& st) {
+    for (size_t r = 0; r < cd.rates.size(); ++r)
+      if (cd.rates[r].period_sec == st.period_sec && cd.rates[r].offset_sec == st.offset_sec)
+        return static_cast<int>(r);
+    cd.rates.push_back(st);
+    return static_cast<int>(cd.rates.size()) - 1;
+  };
+  for (size_t b = 0; b < d.blocks.size(); ++b) {
+    const SampleTime& st = d.blocks[b].block->sample_time();
+    cd.info[b].resolved = st;
+    if (st.kind == SampleTime::Kind::kDiscrete) cd.info[b].rate_index = rate_of(st);
+  }
+  auto resolve = [&](int b, bool in_loop) {
+    CompiledBlock& info = cd.info[b];
+    const Block& block = *d.blocks[b].block;
+    if (block.sample_time().kind != SampleTime::Kind::kInherited) return;
+    if (block.num_states() > 0 || in_loop) {
+      info.resolved = SampleTime::Continuous();
+      return;
+    }
+    bool all_constant = true;
+    int common_rate = -2;  // -2: none seen; -1: mixed or continuous
+    for (size_t i = 0; i < block.inputs().size(); ++i) {
+      int e = feed[b][i];
+      if (e < 0) continue;  // a default: constant
+      const SampleTime& src = cd.info[d.edges[e].src_block].resolved;
+      if (src.kind == SampleTime::Kind::kConstant) continue;
+      all_constant = false;
+      if (src.kind == SampleTime::Kind::kDiscrete) {
+        int r = rate_of(src);
+        common_rate = (common_rate == -2 || common_rate == r) ? r : -1;
+      } else {
+        common_rate = -1;
+      }
+    }
+    if (all_constant) {
+      info.resolved = SampleTime::Constant();
+    } else if (common_rate >= 0) {
+      info.resolved = cd.rates[common_rate];
+    } else {
+      info.resolved = SampleTime::Continuous();
+    }
+  };
+  for (const ScheduleItem& item : cd.schedule) {
+    if (item.block >= 0) {
+      resolve(item.block, false);
+    } else {
+      for (int b : cd.loops[item.loop].order) resolve(b, true);
+    }
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<CompiledDiagram> CompileFlat(FlatDiagram flat) {
+  auto cd = std::make_unique<CompiledDiagram>();
+  cd->flat = std::move(flat);
+  FlatDiagram& d = cd->flat;
+  std::vector<std::vector<int>> feed = FeedingEdges(d);
+  CheckUnconnected(d, feed);
+  PropagateWidths(d, feed);
+
+  const size_t n = d.blocks.size();
+  cd->info.resize(n);
+  for (size_t b = 0; b < n; ++b) {
+    Block& block = *d.blocks[b].block;
+    try {
+      block.Setup();
+    } catch (const ParamError& e) {
+      throw DiagramError(d.blocks[b].loc, "block '" + d.blocks[b].name + "' (" + d.blocks[b].type +
+                                              "): parameter '" + e.param() + "': " + e.what());
+    } catch (const WidthError& e) {
+      throw DiagramError(d.blocks[b].loc, "block '" + d.blocks[b].name + "' (" + d.blocks[b].type +
+                                              "): " + e.what());
+    }
+    CompiledBlock& info = cd->info[b];
+    info.state_offset = cd->num_states;
+    info.zc_offset = cd->num_zero_crossings;
+    cd->num_states += block.num_states();
+    cd->num_zero_crossings += block.num_zero_crossings();
+    for (const OutputPort& p : block.outputs()) {
+      info.output_signals.push_back(static_cast<int>(cd->signals.size()));
+      cd->signals.push_back({static_cast<int>(b), static_cast<int>(info.output_signals.size()) - 1,
+                             p.width, cd->signal_buffer_size});
+      cd->signal_buffer_size += p.width;
+    }
+    if (d.blocks[b].role == StructuralRole::kInport && d.blocks[b].depth == 0)
+      cd->root_inports.push_back(static_cast<int>(b));
+    if (d.blocks[b].role == StructuralRole::kOutport && d.blocks[b].depth == 0)
+      cd->root_outports.push_back(static_cast<int>(b));
+  }
+  for (size_t b = 0; b < n; ++b) {
+    CompiledBlock& info = cd->info[b];
+    const auto& inputs = d.blocks[b].block->inputs();
+    for (size_t i = 0; i < inputs.size(); ++i) {
+      int e = feed[b][i];
+      info.input_widths.push_back(inputs[i].width);
+      if (e >= 0) {
+        info.input_signals.push_back(cd->info[d.edges[e].src_block].output_signals[d.edges[e].src_port]);
+        info.default_offsets.push_back(-1);
+      } else {
+        info.input_signals.push_back(-1);
+        info.default_offsets.push_back(static_cast<int>(cd->defaults.size()));
+        cd->defaults.insert(cd->defaults.end(), inputs[i].width, inputs[i].default_value);
+      }
+    }
+  }
+  Schedule(*cd, feed);
+  ResolveSampleTimes(*cd, feed);
+  return cd;
+}
+
+std::unique_ptr<CompiledDiagram> CompileDiagramFile(const std::string& path,
+                                                    const CompileOptions& options) {
+  return CompileFlat(FlattenDiagram(path, options));
+}
+
+}  // namespace wiresim

@@ -1,0 +1,116 @@
+#include "engine/cvode_integrator.h"
+
+#include <cstdlib>
+#include <stdexcept>
+
+namespace wiresim {
+
+namespace {
+void Check(int flag, const char* what) {
+  if (flag < 0)
+    throw std::runtime_error(std::string("CVODE: ") + what + " failed: " +
+                             CvodeIntegrator::FlagName(flag));
+}
+}  // namespace
+
+CvodeIntegrator::CvodeIntegrator(int num_states, int num_roots, const SimulationSettings& s,
+                                 RhsFunction f, RootFunction g)
+    : n_(num_states), nroots_(num_roots), f_(std::move(f)), g_(std::move(g)) {
+  if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
+  y_ = N_VNew_Serial(n_, ctx_);
+  tmp_ = N_VNew_Serial(n_, ctx_);
+  a_ = SUNDenseMatrix(n_, n_, ctx_);
+  ls_ = SUNLinSol_Dense(y_, a_, ctx_);
+  mem_ = CVodeCreate(s.solver == SolverKind::kAdams ? CV_ADAMS : CV_BDF, ctx_);
+  if (!y_ || !tmp_ || !a_ || !ls_ || !mem_) throw std::runtime_error("CVODE: out of memory");
+  N_VConst(0.0, y_);
+  Check(CVodeInit(mem_, RhsTrampoline, 0.0, y_), "CVodeInit");
+  Check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
+  Check(CVodeSStolerances(mem_, s.rel_tol, s.abs_tol), "CVodeSStolerances");
+  Check(CVodeSetLinearSolver(mem_, ls_, a_), "CVodeSetLinearSolver");
+  Check(CVodeSetMaxNumSteps(mem_, 100000), "CVodeSetMaxNumSteps");
+  Check(CVodeSetMaxErrTestFails(mem_, 20), "CVodeSetMaxErrTestFails");
+  Check(CVodeSetMaxConvFails(mem_, 50), "CVodeSetMaxConvFails");
+  Check(CVodeSetMaxHnilWarns(mem_, -1), "CVodeSetMaxHnilWarns");
+  if (s.max_step > 0) Check(CVodeSetMaxStep(mem_, s.max_step), "CVodeSetMaxStep");
+  if (nroots_ > 0) {
+    Check(CVodeRootInit(mem_, nroots_, RootTrampoline), "CVodeRootInit");
+    // A root found right after a restart is a real crossing, not noise.
+    Check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
+  }
+}
+
+CvodeIntegrator::~CvodeIntegrator() {
+  if (mem_) CVodeFree(&mem_);
+  if (ls_) SUNLinSolFree(ls_);
+  if (a_) SUNMatDestroy(a_);
+  if (tmp_) N_VDestroy(tmp_);
+  if (y_) N_VDestroy(y_);
+  if (ctx_) SUNContext_Free(&ctx_);
+}
+
+void CvodeIntegrator::Reset(double t, const double* x) {
+  if (initialized_) {
+    steps_total_ += Steps();
+    rhs_total_ += Rhs();
+  }
+  double* y = N_VGetArrayPointer(y_);
+  for (int i = 0; i < n_; ++i) y[i] = x[i];
+  Check(CVodeReInit(mem_, t, y_), "CVodeReInit");
+  initialized_ = true;
+}
+
+int CvodeIntegrator::Step(double tstop, double* tret) {
+  // A stop time is cleared once reached, so it is set again before every step.
+  int flag = CVodeSetStopTime(mem_, tstop);
+  if (flag < 0) return flag;
+  return CVode(mem_, tstop, y_, tret, CV_ONE_STEP);
+}
+
+const double* CvodeIntegrator::state() const { return N_VGetArrayPointer(y_); }
+
+void CvodeIntegrator::Interpolate(double t, double* out) {
+  Check(CVodeGetDky(mem_, t, 0, tmp_), "CVodeGetDky");
+  const double* v = N_VGetArrayPointer(tmp_);
+  for (int i = 0; i < n_; ++i) out[i] = v[i];
+}
+
+void CvodeIntegrator::RootDirections(int* dirs) { Check(CVodeGetRootInfo(mem_, dirs), "CVodeGetRootInfo"); }
+
+std::string CvodeIntegrator::FlagName(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string s = name ? name : "unknown";
+  std::free(name);  // CVODE returns memory the caller frees
+  return s;
+}
+
+double CvodeIntegrator::CurrentStepSize() const {
+  sunrealtype h = 0;
+  CVodeGetCurrentStep(mem_, &h);
+  return h;
+}
+
+long CvodeIntegrator::Steps() const {
+  long n = 0;
+  CVodeGetNumSteps(mem_, &n);
+  return n;
+}
+
+long CvodeIntegrator::Rhs() const {
+  long n = 0, nls = 0;
+  CVodeGetNumRhsEvals(mem_, &n);
+  CVodeGetNumLinRhsEvals(mem_, &nls);  // finite-difference Jacobian columns
+  return n + nls;
+}
+
+int CvodeIntegrator::RhsTrampoline(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
+  auto* self = static_cast<CvodeIntegrator*>(user);
+  return self->f_(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+}
+
+int CvodeIntegrator::RootTrampoline(sunrealtype t, N_Vector y, sunrealtype* gout, void* user) {
+  auto* self = static_cast<CvodeIntegrator*>(user);
+  return self->g_(t, N_VGetArrayPointer(y), gout);
+}
+
+}  // namespace wiresim

@@ -1,0 +1,66 @@
+// A thin RAII owner of one CVODE integrator: context, vector, dense matrix, linear solver and
+// the integrator memory are created together and freed together.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "engine/settings.h"
+
+namespace wiresim {
+
+class CvodeIntegrator {
+ public:
+  // f(t, x, xdot) and g(t, x, gout) return 0 on success, <0 on an unrecoverable failure.
+  using RhsFunction = std::function<int(double, const double*, double*)>;
+  using RootFunction = std::function<int(double, const double*, double*)>;
+
+  CvodeIntegrator(int num_states, int num_roots, const SimulationSettings& s, RhsFunction f,
+                  RootFunction g);
+  ~CvodeIntegrator();
+  CvodeIntegrator(const CvodeIntegrator&) = delete;
+  CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
+
+  // (Re)starts the integration at t from x: after every discontinuity.
+  void Reset(double t, const double* x);
+  // One internal step towards `tstop`, never past it. Returns CVODE's flag (CV_SUCCESS,
+  // CV_TSTOP_RETURN, CV_ROOT_RETURN, or a negative failure).
+  int Step(double tstop, double* tret);
+  const double* state() const;
+  // The interpolated state at t within the last step.
+  void Interpolate(double t, double* out);
+  void RootDirections(int* dirs);
+  static std::string FlagName(int flag);
+  double CurrentStepSize() const;
+
+  // Totals over every Reset (CVodeReInit resets CVODE's own counters).
+  long steps() const { return steps_total_ + Steps(); }
+  long rhs_evaluations() const { return rhs_total_ + Rhs(); }
+
+ private:
+  long Steps() const;
+  long Rhs() const;
+  static int RhsTrampoline(sunrealtype t, N_Vector y, N_Vector ydot, void* user);
+  static int RootTrampoline(sunrealtype t, N_Vector y, sunrealtype* gout, void* user);
+
+  int n_, nroots_;
+  RhsFunction f_;
+  RootFunction g_;
+  SUNContext ctx_ = nullptr;
+  N_Vector y_ = nullptr;
+  N_Vector tmp_ = nullptr;
+  SUNMatrix a_ = nullptr;
+  SUNLinearSolver ls_ = nullptr;
+  void* mem_ = nullptr;
+  bool initialized_ = false;
+  double max_step_ = 0;
+  long steps_total_ = 0, rhs_total_ = 0;
+};
+
+}  // namespace wiresim

@@ -1,0 +1,256 @@
+#include "engine/evaluator.h"
+
+#include <cmath>
+
+#include "engine/value.h"
+
+namespace wiresim {
+
+Evaluator::Evaluator(CompiledDiagram& cd) : cd_(cd) {
+  signals_.assign(cd.signal_buffer_size, 0.0);
+  run_.rate_hit.assign(cd.rates.size(), 0);
+  const auto& blocks = cd.flat.blocks;
+  contexts_.resize(blocks.size());
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    const CompiledBlock& info = cd.info[b];
+    std::vector<const double*> in;
+    for (size_t i = 0; i < info.input_signals.size(); ++i) {
+      int s = info.input_signals[i];
+      in.push_back(s >= 0 ? signals_.data() + cd.signals[s].offset
+                          : cd.defaults.data() + info.default_offsets[i]);
+    }
+    std::vector<double*> out;
+    std::vector<int> out_widths;
+    for (int s : info.output_signals) {
+      out.push_back(signals_.data() + cd.signals[s].offset);
+      out_widths.push_back(cd.signals[s].width);
+    }
+    contexts_[b].Wire(&run_, std::move(in), info.input_widths, std::move(out),
+                      std::move(out_widths), info.state_offset, blocks[b].block->num_states(),
+                      info.rate_index, static_cast<int>(b));
+    const Block& block = *blocks[b].block;
+    if (block.num_states() > 0) derivative_blocks_.push_back(static_cast<int>(b));
+    if (block.num_zero_crossings() > 0) zc_blocks_.push_back(static_cast<int>(b));
+    if (info.rate_index >= 0) discrete_blocks_.push_back(static_cast<int>(b));
+  }
+  loop_work_.resize(cd.loops.size());
+}
+
+void Evaluator::Start(double t0, std::vector<double>& x) {
+  run_.time = t0;
+  run_.major = true;
+  run_.x = x.data();
+  run_.x_mutable = x.data();
+  run_.stop_requested = false;
+  std::fill(run_.rate_hit.begin(), run_.rate_hit.end(), 0);
+  for (size_t b = 0; b < contexts_.size(); ++b) cd_.flat.blocks[b].block->Start(contexts_[b]);
+  run_.x_mutable = nullptr;
+  for (LoopWork& w : loop_work_) w.have_jacobian = false;
+  // Constant blocks are computed here, once, with every other block.
+  bool ignored = false;
+  for (const ScheduleItem& item : cd_.schedule) {
+    if (item.block >= 0) {
+      EvaluateBlock(item.block, true, &ignored);
+    } else {
+      SolveLoop(item.loop, true, &ignored);
+    }
+  }
+}
+
+void Evaluator::EvaluateBlock(int b, bool major, bool* modes_changed) {
+  Block& block = *cd_.flat.blocks[b].block;
+  if (major && block.UpdateModes(contexts_[b])) *modes_changed = true;
+  block.CalcOutputs(contexts_[b]);
+}
+
+void Evaluator::CalcOutputs() {
+  run_.major = false;
+  bool ignored = false;
+  for (const ScheduleItem& item : cd_.schedule) {
+    if (item.block >= 0) {
+      if (cd_.info[item.block].resolved.kind == SampleTime::Kind::kConstant) continue;
+      cd_.flat.blocks[item.block].block->CalcOutputs(contexts_[item.block]);
+    } else {
+      SolveLoop(item.loop, false, &ignored);
+    }
+  }
+}
+
+bool Evaluator::CalcOutputsMajor() {
+  run_.major = true;
+  bool changed = false;
+  for (const ScheduleItem& item : cd_.schedule) {
+    if (item.block >= 0) {
+      if (cd_.info[item.block].resolved.kind == SampleTime::Kind::kConstant) continue;
+      EvaluateBlock(item.block, true, &changed);
+    } else {
+      SolveLoop(item.loop, true, &changed);
+    }
+  }
+  run_.major = false;
+  return changed;
+}
+
+void Evaluator::CalcDerivatives(double* xdot) {
+  run_.xdot = xdot;
+  for (int b : derivative_blocks_) cd_.flat.blocks[b].block->CalcDerivatives(contexts_[b]);
+}
+
+void Evaluator::CalcZeroCrossings(double* g) {
+  for (int b : zc_blocks_) {
+    Block& block = *cd_.flat.blocks[b].block;
+    block.CalcZeroCrossings(contexts_[b],
+                            {g + cd_.info[b].zc_offset, static_cast<size_t>(block.num_zero_crossings())});
+  }
+}
+
+int Evaluator::HandleZeroCrossings(const std::vector<int>& directions, double* x_mutable) {
+  run_.major = true;
+  run_.x_mutable = x_mutable;
+  int first = -1;
+  for (int b : zc_blocks_) {
+    Block& block = *cd_.flat.blocks[b].block;
+    std::span<const int> dirs(directions.data() + cd_.info[b].zc_offset,
+                              static_cast<size_t>(block.num_zero_crossings()));
+    bool any = false;
+    for (int d : dirs) any = any || d != 0;
+    if (!any) continue;
+    if (first < 0) first = b;
+    block.HandleZeroCrossing(contexts_[b], dirs);
+  }
+  run_.x_mutable = nullptr;
+  return first;
+}
+
+void Evaluator::OnSampleHits() {
+  run_.major = true;
+  for (int b : discrete_blocks_)
+    if (run_.rate_hit[cd_.info[b].rate_index]) cd_.flat.blocks[b].block->OnSampleHit(contexts_[b]);
+}
+
+void Evaluator::UpdateDiscrete() {
+  run_.major = true;
+  for (int b : discrete_blocks_)
+    if (run_.rate_hit[cd_.info[b].rate_index]) cd_.flat.blocks[b].block->UpdateDiscrete(contexts_[b]);
+}
+
+void Evaluator::CompleteMajorStep() {
+  run_.major = true;
+  for (size_t b = 0; b < contexts_.size(); ++b)
+    cd_.flat.blocks[b].block->CompleteMajorStep(contexts_[b]);
+  run_.major = false;
+}
+
+double Evaluator::NextTimeEvent() {
+  double next = kInfinity;
+  for (size_t b = 0; b < contexts_.size(); ++b) {
+    double t = cd_.flat.blocks[b].block->NextTimeEvent(contexts_[b]);
+    if (t > run_.time && t < next) next = t;
+  }
+  return next;
+}
+
+std::span<const double> Evaluator::output(int block, int port) const {
+  const Signal& s = cd_.signals[cd_.info[block].output_signals[port]];
+  return {signals_.data() + s.offset, static_cast<size_t>(s.width)};
+}
+
+std::span<const double> Evaluator::input(int block, int port) const {
+  return contexts_[block].input(port);
+}
+
+std::span<double> Evaluator::input_default(int block, int port) {
+  const CompiledBlock& info = cd_.info[block];
+  return {cd_.defaults.data() + info.default_offsets[port],
+          static_cast<size_t>(info.input_widths[port])};
+}
+
+// ---- algebraic loops ----
+
+void Evaluator::GatherUnknowns(const AlgebraicLoop& loop, Eigen::VectorXd* z) const {
+  z->resize(loop.size);
+  int k = 0;
+  for (int s : loop.unknown_signals) {
+    const Signal& sig = cd_.signals[s];
+    for (int i = 0; i < sig.width; ++i) (*z)(k++) = signals_[sig.offset + i];
+  }
+}
+
+void Evaluator::ScatterUnknowns(const AlgebraicLoop& loop, const Eigen::VectorXd& z) {
+  int k = 0;
+  for (int s : loop.unknown_signals) {
+    const Signal& sig = cd_.signals[s];
+    for (int i = 0; i < sig.width; ++i) signals_[sig.offset + i] = z(k++);
+  }
+}
+
+void Evaluator::LoopResidual(const AlgebraicLoop& loop, const Eigen::VectorXd& z, bool major,
+                             Eigen::VectorXd* r) {
+  ScatterUnknowns(loop, z);
+  bool ignored = false;
+  for (int b : loop.order) {
+    if (major) {
+      EvaluateBlock(b, true, &ignored);
+    } else {
+      cd_.flat.blocks[b].block->CalcOutputs(contexts_[b]);
+    }
+  }
+  GatherUnknowns(loop, r);
+  *r -= z;
+}
+
+void Evaluator::UpdateJacobian(const AlgebraicLoop& loop, LoopWork& w, bool major) {
+  const int n = loop.size;
+  w.jacobian.resize(n, n);
+  Eigen::VectorXd r0(n), r1(n);
+  LoopResidual(loop, w.z, major, &r0);
+  for (int j = 0; j < n; ++j) {
+    double h = 1e-7 * std::max(1.0, std::abs(w.z(j)));
+    Eigen::VectorXd zp = w.z;
+    zp(j) += h;
+    LoopResidual(loop, zp, major, &r1);
+    w.jacobian.col(j) = (r1 - r0) / h;
+  }
+  w.lu.compute(w.jacobian);
+  w.have_jacobian = true;
+}
+
+void Evaluator::SolveLoop(int loop_index, bool major, bool* modes_changed) {
+  const AlgebraicLoop& loop = cd_.loops[loop_index];
+  LoopWork& w = loop_work_[loop_index];
+  GatherUnknowns(loop, &w.z);  // warm start: the last solution
+  if (major) {
+    // Modes first, with the guessed values; then solve with modes frozen.
+    bool ignored = false;
+    for (int b : loop.order)
+      if (cd_.flat.blocks[b].block->UpdateModes(contexts_[b])) *modes_changed = true;
+    (void)ignored;
+  }
+  // Newton's method with a finite-difference Jacobian, kept between calls while it converges
+  // (a linear loop converges in one step and never needs a new one).
+  const double tol = 1e-12;
+  bool fresh = false;
+  for (int iter = 0; iter < 50; ++iter) {
+    LoopResidual(loop, w.z, false, &w.r);
+    ++loop_iterations_;
+    double scale = 1.0 + w.z.lpNorm<Eigen::Infinity>();
+    if (!w.r.allFinite()) break;
+    if (w.r.lpNorm<Eigen::Infinity>() <= tol * scale) {
+      ScatterUnknowns(loop, w.z);
+      // One last pass so every loop signal is consistent with the solution.
+      for (int b : loop.order) cd_.flat.blocks[b].block->CalcOutputs(contexts_[b]);
+      return;
+    }
+    if (!w.have_jacobian || (iter >= 3 && !fresh)) {
+      UpdateJacobian(loop, w, false);
+      fresh = true;
+    }
+    w.z -= w.lu.solve(w.r);
+  }
+  std::string names;
+  for (int b : loop.order) names += (names.empty() ? "" : ", ") + cd_.flat.blocks[b].name;
+  throw SimulationError(run_.time, "the algebraic loop through " + names +
+                                       " did not converge at t = " + FormatDouble(run_.time));
+}
+
+}  // namespace wiresim

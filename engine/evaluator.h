@@ -1,0 +1,81 @@
+// Evaluates a compiled diagram at one instant: outputs in execution order (algebraic loops
+// solved by Newton's method), derivatives, zero-crossing functions, and the major-step hooks.
+// The solvers drive it; it knows nothing of time stepping.
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "engine/compiled_diagram.h"
+#include "engine/run_state.h"
+
+namespace wiresim {
+
+class Evaluator {
+ public:
+  explicit Evaluator(CompiledDiagram& cd);
+
+  CompiledDiagram& diagram() { return cd_; }
+  const CompiledDiagram& diagram() const { return cd_; }
+  RunState& run() { return run_; }
+
+  // Resets every block for a run at `t0`; blocks write their initial states into `x`.
+  void Start(double t0, std::vector<double>& x);
+
+  // All non-constant outputs at run().time with states run().x (a minor evaluation: modes frozen).
+  void CalcOutputs();
+  // A major evaluation: each block's modes follow its inputs just before its outputs are
+  // computed. Returns true when any mode changed.
+  bool CalcOutputsMajor();
+  // After CalcOutputs: derivatives of every block with states into `xdot`.
+  void CalcDerivatives(double* xdot);
+  // After CalcOutputs: every zero-crossing function into `g`.
+  void CalcZeroCrossings(double* g);
+
+  // Event hooks. `directions` has one entry per zero-crossing function of the diagram.
+  // Returns the block that owns the first located crossing, or -1.
+  int HandleZeroCrossings(const std::vector<int>& directions, double* x_mutable);
+  void OnSampleHits();      // blocks whose rate hits now (run().rate_hit)
+  void UpdateDiscrete();    // the same blocks, after the outputs
+  void CompleteMajorStep();
+  // The earliest time event any block asks for, strictly after run().time.
+  double NextTimeEvent();
+
+  // The value of an output port, for recording and analysis.
+  std::span<const double> output(int block, int port) const;
+  std::span<const double> input(int block, int port) const;
+  // Writable defaults of an unconnected input (root Inports: linearization inputs).
+  std::span<double> input_default(int block, int port);
+
+  long loop_iterations() const { return loop_iterations_; }
+
+ private:
+  void EvaluateBlock(int b, bool major, bool* modes_changed);
+  void SolveLoop(int loop_index, bool major, bool* modes_changed);
+
+  struct LoopWork {
+    Eigen::MatrixXd jacobian;
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+    bool have_jacobian = false;
+    Eigen::VectorXd z, r, z_trial, r_trial;
+  };
+  void GatherUnknowns(const AlgebraicLoop& loop, Eigen::VectorXd* z) const;
+  void ScatterUnknowns(const AlgebraicLoop& loop, const Eigen::VectorXd& z);
+  // r = F(z) - z: evaluates the loop's blocks with the unknowns set to z.
+  void LoopResidual(const AlgebraicLoop& loop, const Eigen::VectorXd& z, bool major,
+                    Eigen::VectorXd* r);
+  void UpdateJacobian(const AlgebraicLoop& loop, LoopWork& w, bool major);
+
+  CompiledDiagram& cd_;
+  RunState run_;
+  std::vector<double> signals_;
+  std::vector<Context> contexts_;
+  std::vector<LoopWork> loop_work_;
+  std::vector<int> evaluated_blocks_;  // the schedule without constant blocks
+  std::vector<int> derivative_blocks_, zc_blocks_, discrete_blocks_, step_hook_blocks_;
+  long loop_iterations_ = 0;
+};
+
+}  // namespace wiresim

@@ -1,0 +1,528 @@
+// Flattening: diagram files -> one list of leaf blocks and wires.
+//
+// Each file gets its own workspace, evaluated in order with the overrides its parent (or the
+// command line) gives. Blocks are instantiated from the registry with evaluated parameters;
+// Subsystem blocks recurse into their file with the prefix "name."; connections are resolved
+// within the file that writes them, a subsystem's ports mapping onto its Inport and Outport
+// blocks.
+#include <filesystem>
+#include <map>
+#include <set>
+
+#include "engine/block_registry.h"
+#include "engine/compiler.h"
+#include "engine/diagram_file.h"
+#include "engine/expression.h"
+#include "engine/structural_blocks.h"
+
+namespace wiresim {
+
+namespace {
+
+// A value given from outside a file for one of its parameters.
+struct ParamOverride {
+  YNode value;
+  const Workspace* workspace;  // evaluate in this workspace; nullptr: the file's own
+  SourceLoc loc;               // of the override's name, for "no such parameter"
+  bool used = false;
+};
+
+// A block parameter set from the command line: "block.param" or deeper through subsystems.
+struct BlockOverride {
+  std::string path;  // what remains after this file's block name: "param" or "inner.param"
+  YNode value;
+  SourceLoc loc;
+  bool used = false;
+};
+
+struct FileOverrides {
+  std::map<std::string, ParamOverride> params;
+  std::map<std::string, std::vector<BlockOverride>> blocks;  // by block name
+};
+
+// What a file looks like from the parent: its ports, by name, as flat block indices.
+struct FilePorts {
+  std::vector<std::pair<std::string, int>> inputs;   // Inport blocks
+  std::vector<std::pair<std::string, int>> outputs;  // Outport blocks
+};
+
+// A name of this file's namespace: a leaf block, or a subsystem with its ports.
+struct LocalEntity {
+  int leaf = -1;
+  FilePorts ports;
+  std::string type;
+};
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
+std::string Trim(const std::string& s) {
+  size_t b = s.find_first_not_of(" \t");
+  size_t e = s.find_last_not_of(" \t");
+  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+class Flattener {
+ public:
+  explicit Flattener(FlatDiagram* out) : out_(out) { RegisterStructuralBlocks(); }
+
+  // The top-level file is open too: a subsystem naming it is a cycle.
+  void OpenRoot(const std::string& canonical) { include_stack_.push_back(canonical); }
+
+  FilePorts Instantiate(const std::string& path, const std::string& prefix,
+                        FileOverrides overrides, const SourceLoc& ref, int depth,
+                        const SourceLoc& owner_loc) {
+    if (depth > kMaxDepth)
+      throw DiagramError(ref, "subsystems nested more than " + std::to_string(kMaxDepth) +
+                                  " deep");
+    files_.push_back(std::make_unique<DiagramFile>(LoadDiagramFile(path, ref)));
+    const DiagramFile& file = *files_.back();
+    workspaces_.push_back(std::make_unique<Workspace>());
+    Workspace& ws = *workspaces_.back();
+    EvaluateWorkspace(file, overrides, ws);
+    if (depth == 0) {
+      out_->name = file.name;
+      out_->path = path;
+      out_->settings = ReadSimulationSettings(file.simulation, ws, {path, 1, 1});
+    }
+
+    std::map<std::string, LocalEntity> local;
+    FilePorts ports;
+    for (const BlockEntry& entry : file.blocks) {
+      std::vector<BlockOverride> block_sets;
+      if (auto it = overrides.blocks.find(entry.name); it != overrides.blocks.end()) {
+        for (BlockOverride& o : it->second) o.used = true;
+        block_sets = it->second;
+      }
+      LocalEntity entity = InstantiateBlock(file, entry, prefix, ws, block_sets, depth);
+      if (entity.leaf >= 0) {
+        const FlatBlock& fb = out_->blocks[entity.leaf];
+        if (fb.role == StructuralRole::kInport) ports.inputs.push_back({entry.name, entity.leaf});
+        if (fb.role == StructuralRole::kOutport)
+          ports.outputs.push_back({entry.name, entity.leaf});
+        out_->blocks[entity.leaf].parent_loc = owner_loc;
+      }
+      local.emplace(entry.name, std::move(entity));
+    }
+    for (const auto& [name, list] : overrides.blocks)
+      for (const BlockOverride& o : list)
+        if (!o.used)
+          throw DiagramError(o.loc, "--set: '" + file.path + "' has no block '" + name + "'");
+
+    for (const ConnectionEntry& c : file.connections) AddConnection(c, local, prefix);
+    return ports;
+  }
+
+  // Parses a --set argument into the overrides of the top-level file.
+  static void AddSet(const std::string& arg, FileOverrides* top) {
+    SourceLoc loc{"--set " + arg, 0, 0};
+    size_t eq = arg.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw DiagramError(loc, "--set expects NAME=VALUE or BLOCK.PARAM=VALUE, got '" + arg + "'");
+    std::string name = Trim(arg.substr(0, eq));
+    YNode value = ParseYaml(arg.substr(eq + 1), "--set " + name);
+    if (value.is_null())
+      throw DiagramError(loc, "--set " + name + ": the value is empty");
+    size_t dot = name.find('.');
+    if (dot == std::string::npos) {
+      if (!IsValidName(name)) throw DiagramError(loc, "--set: '" + name + "' is not a name");
+      top->params[name] = {std::move(value), nullptr, loc};
+    } else {
+      top->blocks[name.substr(0, dot)].push_back({name.substr(dot + 1), std::move(value), loc});
+    }
+  }
+
+ private:
+  static constexpr int kMaxDepth = 2000;
+
+  void EvaluateWorkspace(const DiagramFile& file, FileOverrides& overrides, Workspace& ws) {
+    if (file.parameters != nullptr) {
+      for (size_t i = 0; i < file.parameters->size(); ++i) {
+        const YNode& key = file.parameters->keys()[i];
+        const YNode* node = &file.parameters->items()[i];
+        const Workspace* eval_ws = &ws;
+        if (auto it = overrides.params.find(key.scalar()); it != overrides.params.end()) {
+          it->second.used = true;
+          node = &it->second.value;
+          if (it->second.workspace != nullptr) eval_ws = it->second.workspace;
+        }
+        Value v = EvaluateValue(*node, *eval_ws, "parameter '" + key.scalar() + "'",
+                                {/*allow_non_finite=*/true});
+        ws.Define(key.scalar(), std::move(v), key.loc());
+      }
+    }
+    for (const auto& [name, o] : overrides.params) {
+      if (o.used) continue;
+      throw DiagramError(o.loc, "'" + file.path + "' has no parameter '" + name + "'" +
+                                    (ws.empty() ? " (it has no parameters)"
+                                                : " (its parameters: " + JoinNames(ws.names()) +
+                                                      ")"));
+    }
+  }
+
+  LocalEntity InstantiateBlock(const DiagramFile& file, const BlockEntry& entry,
+                               const std::string& prefix, const Workspace& ws,
+                               const std::vector<BlockOverride>& sets, int depth) {
+    const BlockRegistry& registry = BlockRegistry::Global();
+    const BlockTypeInfo* info = registry.Find(entry.type);
+    if (info == nullptr) {
+      std::string near = registry.Nearest(entry.type);
+      throw DiagramError(entry.type_loc, "block '" + entry.name + "': unknown block type '" +
+                                             entry.type + "'" +
+                                             (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                                             " (`wiresim blocks` lists them)");
+    }
+    // The parameters as written, then the command line's on top.
+    YNode params = YNode::Mapping(entry.node->loc());
+    for (size_t i = 0; i < entry.node->size(); ++i) {
+      const YNode& key = entry.node->keys()[i];
+      if (key.scalar() == "type") continue;
+      CheckParamName(*info, entry, key.scalar(), key.loc());
+      params.Insert(key, entry.node->items()[i]);
+    }
+    std::vector<BlockOverride> deeper;
+    for (const BlockOverride& o : sets) {
+      if (o.path.find('.') == std::string::npos) {
+        CheckParamName(*info, entry, o.path, o.loc);
+        params.Set(YNode::Scalar(o.path, false, o.loc), o.value);
+      } else if (entry.type == kSubsystemType) {
+        deeper.push_back(o);
+      } else {
+        throw DiagramError(o.loc, "--set: block '" + entry.name + "' is a " + entry.type +
+                                      ", not a Subsystem, so '" + o.path + "' names nothing");
+      }
+    }
+
+    const std::string full_name = prefix + entry.name;
+    if (entry.type == kSubsystemType) return InstantiateSubsystem(file, entry, params, ws, deeper,
+                                                                  full_name, depth);
+
+    BlockParams bp(full_name, &ws);
+    for (const ParamSpec& spec : info->params) EvaluateParam(spec, params, entry, ws, &bp);
+    FlatBlock fb;
+    fb.name = full_name;
+    fb.type = entry.type;
+    fb.loc = entry.loc;
+    fb.depth = depth;
+    if (entry.type == kInportType) fb.role = StructuralRole::kInport;
+    if (entry.type == kOutportType) fb.role = StructuralRole::kOutport;
+    try {
+      fb.block = info->factory(bp);
+    } catch (const ParamError& e) {
+      const YNode* node = params.Find(e.param());
+      throw DiagramError(node ? node->loc() : entry.loc,
+                         "block '" + full_name + "' (" + entry.type + "): parameter '" +
+                             e.param() + "': " + e.what());
+    } catch (const WidthError& e) {
+      throw DiagramError(entry.loc, "block '" + full_name + "' (" + entry.type + "): " + e.what());
+    }
+    out_->blocks.push_back(std::move(fb));
+    LocalEntity entity;
+    entity.leaf = static_cast<int>(out_->blocks.size()) - 1;
+    entity.type = entry.type;
+    return entity;
+  }
+
+  LocalEntity InstantiateSubsystem(const DiagramFile& file, const BlockEntry& entry,
+                                   const YNode& params, const Workspace& ws,
+                                   const std::vector<BlockOverride>& deeper,
+                                   const std::string& full_name, int depth) {
+    const YNode* file_node = params.Find("file");
+    if (file_node == nullptr)
+      throw DiagramError(entry.loc, "block '" + full_name + "' (Subsystem): missing required "
+                                                            "parameter 'file'");
+    const std::string& rel = RequireScalar(*file_node, "parameter 'file'");
+    std::filesystem::path base = std::filesystem::path(file.path).parent_path();
+    std::string child_path = (base / rel).lexically_normal().string();
+    std::error_code ec;
+    std::string canonical = std::filesystem::weakly_canonical(child_path, ec).string();
+    if (ec) canonical = child_path;
+    for (const std::string& open : include_stack_) {
+      if (open == canonical) {
+        std::string chain;
+        for (const std::string& s : include_stack_) chain += s + " -> ";
+        throw DiagramError(file_node->loc(), "subsystem file '" + rel + "' includes itself (" +
+                                                 chain + canonical + ")");
+      }
+    }
+    FileOverrides child;
+    if (const YNode* p = params.Find("parameters"); p != nullptr && !p->is_null()) {
+      RequireMapping(*p, "parameter 'parameters' of block '" + full_name + "'");
+      for (size_t i = 0; i < p->size(); ++i)
+        child.params[p->keys()[i].scalar()] = {p->items()[i], &ws, p->keys()[i].loc()};
+    }
+    for (const BlockOverride& o : deeper) {
+      size_t dot = o.path.find('.');
+      child.blocks[o.path.substr(0, dot)].push_back(
+          {o.path.substr(dot + 1), o.value, o.loc});
+    }
+    include_stack_.push_back(canonical);
+    LocalEntity entity;
+    entity.type = kSubsystemType;
+    entity.ports = Instantiate(child_path, full_name + ".", std::move(child), file_node->loc(),
+                               depth + 1, entry.loc);
+    include_stack_.pop_back();
+    return entity;
+  }
+
+  static void CheckParamName(const BlockTypeInfo& info, const BlockEntry& entry,
+                             const std::string& name, const SourceLoc& loc) {
+    if (info.FindParam(name) != nullptr) return;
+    std::vector<std::string> known;
+    for (const ParamSpec& p : info.params) known.push_back(p.name);
+    throw DiagramError(loc, "block '" + entry.name + "': unknown parameter '" + name + "' for " +
+                                info.name +
+                                (known.empty() ? " (it takes no parameters)"
+                                               : " (known: " + JoinNames(known) + ")"));
+  }
+
+  void EvaluateParam(const ParamSpec& spec, const YNode& params, const BlockEntry& entry,
+                     const Workspace& ws, BlockParams* bp) {
+    const YNode* node = params.Find(spec.name);
+    YNode default_node;
+    if (node != nullptr) {
+      bp->MarkSet(spec.name);
+    } else {
+      if (spec.required)
+        throw DiagramError(entry.loc, "block '" + entry.name + "' (" + entry.type +
+                                          "): missing required parameter '" + spec.name + "'");
+      if (spec.default_value.empty()) return;  // optional, no default: the block checks IsSet
+      default_node = ParseYaml(spec.default_value, "<default of " + spec.name + ">");
+      node = &default_node;
+    }
+    const std::string what = "block '" + entry.name + "': parameter '" + spec.name + "'";
+    switch (spec.kind) {
+      case ParamKind::kScalar:
+      case ParamKind::kInteger:
+      case ParamKind::kVector:
+      case ParamKind::kMatrix:
+      case ParamKind::kNumeric: {
+        Value v = EvaluateValue(*node, ws, what, {spec.allow_non_finite});
+        CheckShape(spec, v, *node, what);
+        bp->SetNumeric(spec.name, std::move(v));
+        break;
+      }
+      case ParamKind::kBool: {
+        const std::string& s = node->is_scalar() ? node->scalar() : "";
+        if (node->is_scalar() && !node->quoted() && (s == "true" || s == "True" || s == "false" ||
+                                                     s == "False")) {
+          bp->SetBool(spec.name, s == "true" || s == "True");
+        } else {
+          throw DiagramError(node->loc(), what + ": expected true or false, not " +
+                                              node->KindName());
+        }
+        break;
+      }
+      case ParamKind::kText:
+        bp->SetText(spec.name, RequireScalar(*node, what));
+        break;
+      case ParamKind::kNamesOrCount:
+        bp->SetNames(spec.name, NamesOrCount(*node, what, ws));
+        break;
+      case ParamKind::kMapping:
+        RequireMapping(*node, what);
+        bp->SetMapping(spec.name, *node);
+        break;
+    }
+  }
+
+  static void CheckShape(const ParamSpec& spec, const Value& v, const YNode& node,
+                         const std::string& what) {
+    auto fail = [&](const std::string& expected) {
+      throw DiagramError(node.loc(), what + ": expected " + expected + ", got " + v.ShapeName());
+    };
+    switch (spec.kind) {
+      case ParamKind::kScalar:
+        if (!v.is_scalar()) fail("a scalar");
+        break;
+      case ParamKind::kInteger:
+        if (!v.is_scalar()) fail("a whole number");
+        if (v.scalar() != std::floor(v.scalar()) || std::abs(v.scalar()) > 1e9)
+          throw DiagramError(node.loc(), what + ": expected a whole number, got " +
+                                             FormatDouble(v.scalar()));
+        break;
+      case ParamKind::kVector:
+        if (v.is_matrix() && v.rows() != 1 && v.cols() != 1) fail("a vector");
+        break;
+      default:
+        break;
+    }
+  }
+
+  static std::vector<std::string> NamesOrCount(const YNode& node, const std::string& what,
+                                               const Workspace& ws) {
+    std::vector<std::string> names;
+    if (node.is_sequence()) {
+      std::set<std::string> seen;
+      for (const YNode& item : node.items()) {
+        if (!item.is_scalar() || !IsValidName(item.scalar()))
+          throw DiagramError(item.loc(), what + ": expected a port name, not " + item.KindName());
+        if (!seen.insert(item.scalar()).second)
+          throw DiagramError(item.loc(), what + ": duplicate name '" + item.scalar() + "'");
+        names.push_back(item.scalar());
+      }
+      return names;
+    }
+    Value v = EvaluateValue(node, ws, what);
+    if (!v.is_scalar() || v.scalar() != std::floor(v.scalar()) || v.scalar() < 1 ||
+        v.scalar() > 10000)
+      throw DiagramError(node.loc(), what + ": expected a list of names or a count from 1 to "
+                                            "10000");
+    for (int i = 1; i <= static_cast<int>(v.scalar()); ++i)
+      names.push_back("in" + std::to_string(i));
+    return names;
+  }
+
+  // ---- connections ----
+
+  struct Endpoint {
+    std::string block, port;  // port empty: the block's only port
+    SourceLoc loc;
+  };
+
+  static Endpoint ParseEndpoint(const std::string& text, const ConnectionEntry& c) {
+    Endpoint e;
+    e.loc = c.loc;
+    std::string t = Trim(text);
+    size_t dot = t.find('.');
+    e.block = dot == std::string::npos ? t : t.substr(0, dot);
+    e.port = dot == std::string::npos ? "" : t.substr(dot + 1);
+    if (!IsValidName(e.block) || (dot != std::string::npos && !IsValidName(e.port)))
+      throw DiagramError(c.loc, "cannot parse connection '" + c.text + "': '" + t +
+                                    "' is not BLOCK or BLOCK.PORT");
+    return e;
+  }
+
+  void AddConnection(const ConnectionEntry& c, const std::map<std::string, LocalEntity>& local,
+                     const std::string& prefix) {
+    size_t arrow = c.text.find("->");
+    if (arrow == std::string::npos || c.text.find("->", arrow + 2) != std::string::npos)
+      throw DiagramError(c.loc, "cannot parse connection '" + c.text +
+                                    "': expected 'SOURCE -> DEST[, DEST...]'");
+    Endpoint src = ParseEndpoint(c.text.substr(0, arrow), c);
+    auto [src_block, src_port] = ResolveSource(src, local, prefix);
+    std::string rest = c.text.substr(arrow + 2);
+    size_t start = 0;
+    while (true) {
+      size_t comma = rest.find(',', start);
+      std::string piece = rest.substr(start, comma == std::string::npos ? std::string::npos
+                                                                        : comma - start);
+      if (Trim(piece).empty())
+        throw DiagramError(c.loc, "cannot parse connection '" + c.text +
+                                      "': an empty destination");
+      Endpoint dst = ParseEndpoint(piece, c);
+      auto [dst_block, dst_port] = ResolveDest(dst, local, prefix);
+      out_->edges.push_back({src_block, src_port, dst_block, dst_port, c.loc});
+      if (comma == std::string::npos) break;
+      start = comma + 1;
+    }
+  }
+
+  const LocalEntity& FindEntity(const Endpoint& e, const std::map<std::string, LocalEntity>& local,
+                                const std::string& prefix) {
+    auto it = local.find(e.block);
+    if (it == local.end()) {
+      std::string near;
+      int best = 3;
+      for (const auto& [name, entity] : local) {
+        int d = EditDistance(name, e.block);
+        if (d < best) {
+          best = d;
+          near = name;
+        }
+      }
+      throw DiagramError(e.loc, "connection names unknown block '" + prefix + e.block + "'" +
+                                    (near.empty() ? "" : "; did you mean '" + near + "'?"));
+    }
+    return it->second;
+  }
+
+  std::pair<int, int> ResolveSource(const Endpoint& e,
+                                    const std::map<std::string, LocalEntity>& local,
+                                    const std::string& prefix) {
+    const LocalEntity& entity = FindEntity(e, local, prefix);
+    std::vector<std::string> names;
+    if (entity.leaf >= 0) {
+      const Block& b = *out_->blocks[entity.leaf].block;
+      for (const OutputPort& p : b.outputs()) names.push_back(p.name);
+      if (e.port.empty() && names.size() == 1) return {entity.leaf, 0};
+      if (!e.port.empty()) {
+        int j = b.FindOutput(e.port);
+        if (j >= 0) return {entity.leaf, j};
+      }
+    } else {
+      for (const auto& [name, idx] : entity.ports.outputs) names.push_back(name);
+      if (e.port.empty() && names.size() == 1) return {entity.ports.outputs[0].second, 0};
+      for (const auto& [name, idx] : entity.ports.outputs)
+        if (name == e.port) return {idx, 0};
+    }
+    return PortError(e, entity, names, /*is_source=*/true, prefix);
+  }
+
+  std::pair<int, int> ResolveDest(const Endpoint& e, const std::map<std::string, LocalEntity>& local,
+                                  const std::string& prefix) {
+    const LocalEntity& entity = FindEntity(e, local, prefix);
+    std::vector<std::string> names;
+    if (entity.leaf >= 0) {
+      const Block& b = *out_->blocks[entity.leaf].block;
+      for (const InputPort& p : b.inputs()) names.push_back(p.name);
+      if (e.port.empty() && names.size() == 1) return {entity.leaf, 0};
+      if (!e.port.empty()) {
+        int i = b.FindInput(e.port);
+        if (i >= 0) return {entity.leaf, i};
+      }
+    } else {
+      for (const auto& [name, idx] : entity.ports.inputs) names.push_back(name);
+      if (e.port.empty() && names.size() == 1) return {entity.ports.inputs[0].second, 0};
+      for (const auto& [name, idx] : entity.ports.inputs)
+        if (name == e.port) return {idx, 0};
+    }
+    return PortError(e, entity, names, /*is_source=*/false, prefix);
+  }
+
+  [[noreturn]] std::pair<int, int> PortError(const Endpoint& e, const LocalEntity& entity,
+                                             const std::vector<std::string>& names, bool is_source,
+                                             const std::string& prefix) {
+    const std::string kind = is_source ? "output" : "input";
+    const std::string full = prefix + e.block;
+    const std::string desc = "block '" + full + "' (" + entity.type + ")";
+    if (e.port.empty()) {
+      if (names.empty()) throw DiagramError(e.loc, desc + " has no " + kind);
+      throw DiagramError(e.loc, desc + " has several " + kind + "s (" + JoinNames(names) +
+                                    "): name one, as " + e.block + "." + names[0]);
+    }
+    std::string hint;
+    if (entity.leaf >= 0) {
+      const Block& b = *out_->blocks[entity.leaf].block;
+      if (is_source && b.FindInput(e.port) >= 0) hint = "; '" + e.port + "' is an input";
+      if (!is_source && b.FindOutput(e.port) >= 0) hint = "; '" + e.port + "' is an output";
+    }
+    throw DiagramError(e.loc, desc + " has no " + kind + " '" + e.port + "'" + hint + " (" +
+                                  kind + "s: " + (names.empty() ? "none" : JoinNames(names)) +
+                                  ")");
+  }
+
+  FlatDiagram* out_;
+  std::vector<std::unique_ptr<DiagramFile>> files_;
+  std::vector<std::unique_ptr<Workspace>> workspaces_;
+  std::vector<std::string> include_stack_;
+};
+
+}  // namespace
+
+FlatDiagram FlattenDiagram(const std::string& path, const CompileOptions& options) {
+  FlatDiagram flat;
+  FileOverrides top;
+  for (const std::string& s : options.sets) Flattener::AddSet(s, &top);
+  Flattener flattener(&flat);
+  std::error_code ec;
+  std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
+  flattener.OpenRoot(ec ? path : canonical);
+  flattener.Instantiate(path, "", std::move(top), SourceLoc{path, 0, 0}, 0, {});
+  return flat;
+}
+
+}  // namespace wiresim

@@ -1,0 +1,30 @@
+// The wiresim subcommands. Each returns the process exit status:
+// 0 success, 1 the simulation failed after it started, 2 the diagram or command line is invalid.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace wiresim::cli {
+
+struct RunArgs {
+  std::string diagram;
+  std::string output_dir = "out";
+  std::vector<std::string> sets;
+  std::optional<double> stop_time, rel_tol, abs_tol;
+  std::optional<std::string> solver;
+  bool quiet = false;
+};
+
+int Run(const RunArgs& args);
+int Check(const std::string& diagram, const std::vector<std::string>& sets);
+int Graph(const std::string& diagram, const std::vector<std::string>& sets);
+int Blocks(const std::string& type, bool markdown);
+int Linearize(const std::string& diagram, const std::vector<std::string>& sets, bool tf);
+int Lqr(const std::vector<std::string>& args);
+
+// Prints a DiagramError as FILE:LINE:COL: error: MESSAGE and returns 2.
+int ReportDiagramError(const std::exception& e);
+
+}  // namespace wiresim::cli

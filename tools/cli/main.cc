@@ -1,0 +1,89 @@
+// wiresim: run block diagrams written in YAML and get every Scope's signals as CSV.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "tools/cli/commands.h"
+
+namespace {
+
+constexpr const char* kFooter = R"(Examples:
+  wiresim run diagrams/fig5_nominal_pid_lqr.yaml -o out
+  wiresim run model.yaml --set Kp=3 --set 'den=[1, 3]' --stop-time 20
+  wiresim check model.yaml      wiresim blocks PID      wiresim graph model.yaml | dot -Tpng
+
+Exit status: 0 success, 1 the simulation failed, 2 the diagram or command line is invalid.)";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace wiresim::cli;
+  CLI::App app{"wiresim: a block-diagram simulation engine. Diagrams are YAML; Scopes write CSV."};
+  app.footer(kFooter);
+  app.require_subcommand(1);
+
+  RunArgs run_args;
+  CLI::App* run = app.add_subcommand("run", "simulate a diagram; each Scope writes DIR/<name>.csv");
+  run->add_option("diagram", run_args.diagram, "the diagram file")->required();
+  run->add_option("-o,--output", run_args.output_dir, "output directory (default out)");
+  run->add_option("--set", run_args.sets, "NAME=VALUE or BLOCK.PARAM=VALUE (VALUE is YAML)");
+  run->add_option("--stop-time", run_args.stop_time, "override simulation.stop_time");
+  run->add_option("--solver", run_args.solver, "bdf | adams | rk4 | euler");
+  run->add_option("--rel-tol", run_args.rel_tol, "override simulation.rel_tol");
+  run->add_option("--abs-tol", run_args.abs_tol, "override simulation.abs_tol");
+  run->add_flag("-q,--quiet", run_args.quiet, "no progress bar, no summary");
+
+  std::string diagram;
+  std::vector<std::string> sets;
+  CLI::App* check = app.add_subcommand(
+      "check", "compile only; print blocks in execution order, states, zero crossings, rates");
+  check->add_option("diagram", diagram, "the diagram file")->required();
+  check->add_option("--set", sets, "NAME=VALUE or BLOCK.PARAM=VALUE");
+
+  CLI::App* graph = app.add_subcommand("graph", "the compiled diagram as Graphviz DOT on stdout");
+  graph->add_option("diagram", diagram, "the diagram file")->required();
+  graph->add_option("--set", sets, "NAME=VALUE or BLOCK.PARAM=VALUE");
+
+  std::string type;
+  bool markdown = false;
+  CLI::App* blocks = app.add_subcommand("blocks", "the block catalogue, or one type in detail");
+  blocks->add_option("type", type, "a block type");
+  blocks->add_flag("--markdown", markdown, "the whole catalogue as Markdown (docs/blocks.md)");
+
+  bool tf = false;
+  CLI::App* linearize = app.add_subcommand(
+      "linearize", "linear model about the initial state: root Inports in, root Outports out");
+  linearize->add_option("diagram", diagram, "the diagram file")->required();
+  linearize->add_option("--set", sets, "NAME=VALUE or BLOCK.PARAM=VALUE");
+  linearize->add_flag("--tf", tf, "also print each output/input transfer function");
+
+  std::vector<std::string> lqr_args;
+  CLI::App* lqr = app.add_subcommand(
+      "lqr", "design the TWBMR PID-LQR gains (prints YAML); see docs/reproduction.md");
+  lqr->add_option("--q", lqr_args, "diagonal of Q, five numbers (x, xdot, theta, thetadot, int x)")
+      ->expected(5);
+  lqr->allow_extras();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "wiresim: error: " << e.what() << "\n(run 'wiresim --help' for usage)\n";
+    return 2;
+  }
+
+  if (run->parsed()) return Run(run_args);
+  if (check->parsed()) return Check(diagram, sets);
+  if (graph->parsed()) return Graph(diagram, sets);
+  if (blocks->parsed()) return Blocks(type, markdown);
+  if (linearize->parsed()) return Linearize(diagram, sets, tf);
+  if (lqr->parsed()) {
+    std::vector<std::string> all = lqr_args;
+    for (const std::string& extra : lqr->remaining()) all.push_back(extra);
+    return Lqr(all);
+  }
+  return 2;
+}
