@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs the Debian packages wiresim needs, if any is missing. Run as root (or with sudo).
+set -euo pipefail
+packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libmuparser-dev
+          libcli11-dev liblapack-dev libgtest-dev libbenchmark-dev gnuplot-nox)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "installing: ${missing[*]}" >&2
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
