@@ -687,21 +687,21 @@ class Pid : public Block {
     g[2] = saturation_ == Saturation::kNone ? 1 : i_ * ctx.input_scalar(0);
   }
 
-  // Modes follow the values at every major step; exactly on a boundary the mode is kept (the
-  // located crossing decided it), except that a saturated output stops the integrator even for
-  // a zero integrator input, so that the start of a wind-up cannot be missed.
+  // Modes follow the values at every major step. Exactly on a limit, the integrator decides:
+  // saturated when I e pushes outwards or is zero, else not (a ZC function that is zero where
+  // the solver restarts is not reported, so the mode must already be the one that follows).
+  // A saturated output with I e zero stops the integrator, so a wind-up cannot start unseen.
   bool UpdateModes(Context& ctx) override {
     if (!use_modes_) return false;
     const double v = Unclamped(ctx);
-    Saturation s = saturation_;
-    if (v > upper_) {
+    const double ie = i_ * ctx.input_scalar(0);
+    Saturation s = Saturation::kNone;
+    if (v > upper_ || (v == upper_ && ie >= 0)) {
       s = Saturation::kUpper;
-    } else if (v < lower_) {
+    } else if (v < lower_ || (v == lower_ && ie <= 0)) {
       s = Saturation::kLower;
-    } else if (v != upper_ && v != lower_) {
-      s = Saturation::kNone;
     }
-    const bool stopped = StopFor(s, i_ * ctx.input_scalar(0));
+    const bool stopped = StopFor(s, ie);
     const bool changed = s != saturation_ || stopped != stopped_;
     saturation_ = s;
     stopped_ = stopped;
