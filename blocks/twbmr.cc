@@ -1,0 +1,270 @@
+// The paper's plant and its control law as blocks (blocks.md, "Two-wheeled balancing mobile
+// robot"): TWBMR, the nonlinear two-wheeled balancing robot, and SlidingMode, u = ueq -
+// gain*sgn(s).
+//
+// The model is the coupled pair of /work/shared/spec/twbmr-model.md, equations (1)-(2) of
+// Abougarair and Elmolih (2020) rewritten for theta = the tilt from upright (the paper's
+// theta_p - pi):
+//
+//   beta*xdd - Mp*l*cos(theta)*thdd = -(2*ke*km/(R*r^2))*xd + (2*km/(R*r))*Va
+//                                     - Mp*l*thd^2*sin(theta) - F
+//   J*thdd - Mp*l*cos(theta)*xdd    =  (2*ke*km/(R*r))*xd - (2*km/R)*Va
+//                                     + Mp*g*l*sin(theta) + F*Z*cos(theta)
+//
+// with beta = 2*Mw + 2*Iw/r^2 + Mp and J = Ip + Mp*l^2. The paper states each acceleration in
+// terms of the other (its Figure 1 is an algebraic loop); the block solves the 2x2 system in
+// closed form instead, so it has no loop and no iteration.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "engine/block.h"
+#include "engine/block_registry.h"
+#include "engine/params.h"
+#include "engine/value.h"
+
+namespace wiresim {
+namespace {
+
+// ---------------------------------------------------------------------------------------------
+// TWBMR
+//
+//   Va (1, not feedthrough) --> |       | --> x, xdot, theta, thetadot  (each width 1)
+//   F  (1, not feedthrough,     | TWBMR |
+//       0 when unconnected) --> |       |
+//
+// States [x, xdot, theta, thetadot]; the outputs are the states, so no input reaches an output
+// at the same instant, which is what lets a controller close the loop without an algebraic loop.
+class Twbmr : public Block {
+ public:
+  explicit Twbmr(const BlockParams& p)
+      : Mp_(Positive(p, "Mp")),
+        Mw_(NonNegative(p, "Mw")),
+        Ip_(NonNegative(p, "Ip")),
+        Iw_(NonNegative(p, "Iw")),
+        l_(NonNegative(p, "l")),
+        r_(Positive(p, "r")),
+        km_(p.Scalar("km")),
+        ke_(p.Scalar("ke")),
+        R_(Positive(p, "R")),
+        g_(p.Scalar("g")),
+        Z_(p.Scalar("Z")) {
+    Eigen::VectorXd init = p.Vector("initial");
+    if (init.size() != 4)
+      throw ParamError("initial", "expected 4 values [x, xdot, theta, thetadot], got " +
+                                      std::to_string(init.size()));
+    if (!init.allFinite()) throw ParamError("initial", "must be finite");
+    for (int i = 0; i < 4; ++i) initial_[i] = init[i];
+    beta_ = 2 * Mw_ + 2 * Iw_ / (r_ * r_) + Mp_;
+    J_ = Ip_ + Mp_ * l_ * l_;
+    // The determinant beta*J - (Mp*l*cos)^2 is smallest at cos = +-1, where it is the paper's
+    // alpha = Ip*beta + 2*Mp*l^2*(Mw + Iw/r^2); it must stay positive for the pair to be
+    // solvable at every angle. With Mp > 0 it is zero only when Ip, Mw and Iw all are.
+    if (!(beta_ * J_ - Mp_ * Mp_ * l_ * l_ > 0))
+      throw ParamError("Ip", "the mass matrix is singular (Ip, Mw and Iw are all zero)");
+    DeclareInput("Va", 1, false);
+    DeclareInputWithDefault("F", 1, false, 0.0);
+    DeclareOutput("x", 1);
+    DeclareOutput("xdot", 1);
+    DeclareOutput("theta", 1);
+    DeclareOutput("thetadot", 1);
+    DeclareSampleTime(SampleTime::Continuous());
+  }
+
+  void PropagateWidths(WidthContext& /*ctx*/) override {}  // every port is declared width 1
+
+  void Setup() override { DeclareContinuousStates(4, {"x", "xdot", "theta", "thetadot"}); }
+
+  void Start(Context& ctx) override {
+    std::span<double> x = ctx.mutable_state();
+    std::copy(initial_, initial_ + 4, x.begin());
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<const double> x = ctx.state();
+    for (int j = 0; j < 4; ++j) ctx.output(j)[0] = x[static_cast<size_t>(j)];
+  }
+
+  void CalcDerivatives(Context& ctx) override {
+    std::span<const double> x = ctx.state();
+    const double xd = x[1], th = x[2], thd = x[3];
+    const double Va = ctx.input_scalar(0), F = ctx.input_scalar(1);
+    const double s = std::sin(th), c = std::cos(th);
+    const double m = Mp_ * l_ * c;  // the coupling coefficient, Mp*l*cos(theta)
+    // Right-hand sides of the two rows above.
+    const double f1 = -(2 * ke_ * km_ / (R_ * r_ * r_)) * xd + (2 * km_ / (R_ * r_)) * Va -
+                      Mp_ * l_ * thd * thd * s - F;
+    const double f2 =
+        (2 * ke_ * km_ / (R_ * r_)) * xd - (2 * km_ / R_) * Va + Mp_ * g_ * l_ * s + F * Z_ * c;
+    // [beta -m; -m J] [xdd; thdd] = [f1; f2], by Cramer's rule.
+    const double det = beta_ * J_ - m * m;
+    std::span<double> dx = ctx.derivatives();
+    dx[0] = xd;
+    dx[1] = (J_ * f1 + m * f2) / det;
+    dx[2] = thd;
+    dx[3] = (beta_ * f2 + m * f1) / det;
+  }
+
+ private:
+  static double Positive(const BlockParams& p, const std::string& name) {
+    double v = p.Scalar(name);
+    if (!(v > 0)) throw ParamError(name, "must be positive, got " + FormatDouble(v));
+    return v;
+  }
+  static double NonNegative(const BlockParams& p, const std::string& name) {
+    double v = p.Scalar(name);
+    if (!(v >= 0)) throw ParamError(name, "must not be negative, got " + FormatDouble(v));
+    return v;
+  }
+
+  const double Mp_, Mw_, Ip_, Iw_, l_, r_, km_, ke_, R_, g_, Z_;
+  double beta_ = 0, J_ = 0;
+  double initial_[4] = {0, 0, 0, 0};
+};
+
+BlockTypeInfo TwbmrInfo() {
+  BlockTypeInfo info;
+  info.name = "TWBMR";
+  info.family = "Two-wheeled balancing mobile robot";
+  info.description =
+      "The nonlinear two-wheeled balancing mobile robot of Abougarair and Elmolih (2020), "
+      "equations (1)-(2), with theta the tilt from upright (the paper's theta_p - pi): "
+      "beta*xdd - Mp*l*cos(theta)*thdd = -(2*ke*km/(R*r^2))*xd + (2*km/(R*r))*Va - "
+      "Mp*l*thd^2*sin(theta) - F and (Ip + Mp*l^2)*thdd - Mp*l*cos(theta)*xdd = "
+      "(2*ke*km/(R*r))*xd - (2*km/R)*Va + Mp*g*l*sin(theta) + F*Z*cos(theta), beta = 2*Mw + "
+      "2*Iw/r^2 + Mp, solved in closed form for the two accelerations. Four states [x, xdot, "
+      "theta, thetadot], which are the outputs; the defaults are the parameter set (Ooi, 2003) "
+      "that reproduces the paper's transfer functions (39).";
+  info.params = {
+      {"Mp", ParamKind::kScalar, "1.13", false, "kg", "body mass", false},
+      {"Mw", ParamKind::kScalar, "0.03", false, "kg", "wheel mass", false},
+      {"Ip", ParamKind::kScalar, "0.0041", false, "kg m^2", "body inertia", false},
+      {"Iw", ParamKind::kScalar, "0.000039", false, "kg m^2", "wheel inertia", false},
+      {"l", ParamKind::kScalar, "0.07", false, "m", "wheel axle to the body's centre of gravity",
+       false},
+      {"r", ParamKind::kScalar, "0.051", false, "m", "wheel radius", false},
+      {"km", ParamKind::kScalar, "0.006123", false, "N m/A", "motor torque constant", false},
+      {"ke", ParamKind::kScalar, "0.006087", false, "V s/rad", "back-EMF constant", false},
+      {"R", ParamKind::kScalar, "3", false, "ohm", "motor resistance", false},
+      {"g", ParamKind::kScalar, "9.8", false, "m/s^2", "gravity", false},
+      {"Z", ParamKind::kScalar, "0", false, "m", "height at which the disturbance F acts", false},
+      {"initial", ParamKind::kVector, "[0, 0, 0, 0]", false, "",
+       "[x (m), xdot (m/s), theta (rad), thetadot (rad/s)] at the start", false},
+  };
+  info.inputs = {{"Va", "1", "no", "motor voltage (V)"},
+                 {"F", "1", "no", "disturbance force (N); 0 when unconnected"}};
+  info.outputs = {{"x", "1", "", "position (m)"},
+                  {"xdot", "1", "", "velocity (m/s)"},
+                  {"theta", "1", "", "tilt from upright (rad)"},
+                  {"thetadot", "1", "", "tilt rate (rad/s)"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<Twbmr>(p); };
+  return info;
+}
+WIRESIM_REGISTER_BLOCK(TwbmrInfo);
+
+// ---------------------------------------------------------------------------------------------
+// SlidingMode: the reaching law of the paper's (21) and (30), u = ueq - gain*sgn(s).
+//
+//   s   (1, feedthrough) --> |             |
+//   ueq (1, feedthrough) --> | SlidingMode | --> u (1)
+//
+// With boundary > 0, sgn(s) becomes sat(s/boundary), a continuous function: no mode, no zero
+// crossing. With boundary 0, sgn(s) is a ZC mode handled exactly as the Sign block does (mode
+// frozen while the solver integrates, the input's sign at each major step, the crossing's
+// direction at a located crossing where s is exactly zero), so a trajectory that slides on
+// s = 0 chatters through located events, and the engine's max_consecutive_zero_crossings
+// rule stops it if the events pile up at one instant.
+class SlidingMode : public Block {
+ public:
+  explicit SlidingMode(const BlockParams& p)
+      : gain_(p.Scalar("gain")),
+        boundary_(p.Scalar("boundary")),
+        zero_crossing_(p.Bool("zero_crossing") && boundary_ == 0) {
+    if (!std::isfinite(gain_)) throw ParamError("gain", "must be finite");
+    if (!(boundary_ >= 0) || !std::isfinite(boundary_))
+      throw ParamError("boundary",
+                       "must be finite and not negative, got " + FormatDouble(boundary_));
+    DeclareInput("s", 1, true);
+    DeclareInput("ueq", 1, true);
+    DeclareOutput("u", 1);
+  }
+
+  void PropagateWidths(WidthContext& /*ctx*/) override {}
+
+  void Setup() override {
+    if (zero_crossing_) DeclareZeroCrossings(1);
+  }
+
+  void Start(Context& /*ctx*/) override {
+    mode_ = 0;
+    crossed_at_ = std::nan("");
+  }
+
+  bool UpdateModes(Context& ctx) override {
+    if (!zero_crossing_) return false;
+    int m = SignOf(ctx.input_scalar(0));
+    // Right after a located crossing, s may sit at exactly zero: keep the crossing's direction.
+    if (m == 0 && crossed_at_ == ctx.time()) return false;
+    if (m == mode_) return false;
+    mode_ = m;
+    return true;
+  }
+
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) override { g[0] = ctx.input_scalar(0); }
+
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+    if (directions[0] == 0) return;
+    int m = SignOf(ctx.input_scalar(0));
+    mode_ = m != 0 ? m : directions[0];
+    crossed_at_ = ctx.time();
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    const double s = ctx.input_scalar(0), ueq = ctx.input_scalar(1);
+    double sw;
+    if (boundary_ > 0) {
+      sw = std::clamp(s / boundary_, -1.0, 1.0);
+    } else if (zero_crossing_) {
+      sw = mode_;
+    } else {
+      sw = SignOf(s);
+    }
+    ctx.output(0)[0] = ueq - gain_ * sw;
+  }
+
+ private:
+  static int SignOf(double x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
+
+  const double gain_, boundary_;
+  const bool zero_crossing_;  // a ZC mode is kept only for the discontinuous law
+  int mode_ = 0;              // sgn(s) as frozen at the last major step or event
+  double crossed_at_ = std::nan("");
+};
+
+BlockTypeInfo SlidingModeInfo() {
+  BlockTypeInfo info;
+  info.name = "SlidingMode";
+  info.family = "Two-wheeled balancing mobile robot";
+  info.description =
+      "The sliding-mode control law u = ueq - gain*sgn(s) of the paper's (21) and (30): `s` is "
+      "the sliding surface, `ueq` the equivalent control. With boundary > 0, sgn(s) is replaced "
+      "by sat(s/boundary), a boundary layer that removes chattering (and the zero crossing). "
+      "With boundary 0, sgn is ZC: frozen while the solver integrates, changed at the located "
+      "crossing; sgn(0) = 0 until the first step after.";
+  info.params = {
+      {"gain", ParamKind::kScalar, "", true, "", "switching gain, in the units of u", false},
+      {"boundary", ParamKind::kScalar, "0", false, "",
+       "boundary layer half-width, in the units of s (0: the discontinuous sgn)", false},
+      ZeroCrossingParam(),
+  };
+  info.inputs = {{"s", "1", "yes", "sliding surface"}, {"ueq", "1", "yes", "equivalent control"}};
+  info.outputs = {{"u", "1", "", "ueq - gain*sgn(s), or ueq - gain*sat(s/boundary)"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<SlidingMode>(p); };
+  return info;
+}
+WIRESIM_REGISTER_BLOCK(SlidingModeInfo);
+
+}  // namespace
+}  // namespace wiresim
