@@ -71,10 +71,10 @@ struct LinearRealization {
 };
 
 // Parlett-Reinsch balancing by powers of two (exact in floating point): x = S z with S diagonal,
-// so that the rows and columns of S^-1 A S have comparable norms. A companion matrix of a
-// high-order polynomial (PadeDelay of order 10) has coefficients spread over twelve decades;
-// its raw canonical states do too, and the solver's absolute tolerance then means nothing for
-// the small ones. Balanced, the states have comparable magnitudes. The transfer function is
+// so that the rows and columns of [S^-1 A S, S^-1 B; C S, D] have comparable norms. A companion
+// matrix of a high-order polynomial (PadeDelay of order 10) has coefficients spread over twelve
+// decades; its raw canonical states do too, and the solver's absolute tolerance then means nothing
+// for the small ones. Balanced, the states have comparable magnitudes. The transfer function is
 // unchanged: A' = S^-1 A S, B' = S^-1 B, C' = C S.
 void Balance(LinearRealization& sys) {
   const Eigen::Index n = sys.A.rows();
@@ -88,6 +88,10 @@ void Balance(LinearRealization& sys) {
         c += std::abs(sys.A(j, i));
         r += std::abs(sys.A(i, j));
       }
+      // The input and output couplings count too, so that a state is neither tiny (a large C
+      // amplifying its error) nor huge.
+      c += sys.C.col(i).cwiseAbs().sum();
+      r += sys.B.row(i).cwiseAbs().sum();
       if (c == 0 || r == 0) continue;
       const double s = c + r;
       double f = 1, g = r / kRadix;

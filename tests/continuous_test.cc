@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
 #include <map>
 #include <memory>
 #include <string>
@@ -13,6 +14,7 @@
 
 #include <Eigen/Dense>
 #include <unsupported/Eigen/MatrixFunctions>
+#include <unsupported/Eigen/Polynomials>
 
 #include "blocks/continuous.h"
 #include "engine/block.h"
@@ -30,10 +32,11 @@ const double kPi = std::acos(-1.0);
 
 // A diagram with `blocks` and `connections` (YAML lines, indented by the caller).
 std::string Diagram(const std::string& blocks, const std::string& connections, double stop_time = 2,
-                    const std::string& settings = "") {
+                    const std::string& settings = "", double output_interval = 0.01) {
   return "wiresim: 1\n"
          "simulation: {stop_time: " +
-         FormatDouble(stop_time) + ", output_interval: 0.01" + settings +
+         FormatDouble(stop_time) + ", output_interval: " + FormatDouble(output_interval) +
+         settings +
          "}\n"
          "blocks:\n" +
          blocks + "connections:\n" + connections;
@@ -279,6 +282,394 @@ TEST(ContinuousTest, StateSpaceShapeErrorsNameTheMatrix) {
   e = error("A: -1, B: 1, C: 1, D: 0, initial: [1, 2]");
   EXPECT_NE(e.find("initial"), std::string::npos) << e;
   EXPECT_EQ(error("A: -1, B: 1, C: 1, D: 1"), "");  // scalars are 1x1 matrices
+}
+
+// ============================== PID ==============================
+
+// D N s/(s+N) driven by sin(w t) from a zero filter state (partial fractions):
+// D N w / (N^2 + w^2) (N cos wt + w sin wt - N e^{-Nt}).
+double DerivativeOfSine(double d, double n, double w, double t) {
+  return d * n * w / (n * n + w * w) *
+         (n * std::cos(w * t) + w * std::sin(w * t) - n * std::exp(-n * t));
+}
+
+// Each term alone (P, I, D with the others zero) on one input, and all three together.
+RunResult RunPidTerms(const std::string& input) {
+  return RunYaml(Diagram("  e: " + input + R"(
+  p: {type: PID, P: 2.5}
+  i: {type: PID, P: 0, I: 3, initial: 0.5}
+  d: {type: PID, P: 0, D: 0.2, N: 10}
+  pid: {type: PID, P: 2.5, I: 3, D: 0.2, N: 10, initial: 0.5}
+  scope: {type: Scope, inputs: [p, i, d, pid]}
+)",
+                         "  - e -> p, i, d, pid\n  - p -> scope.p\n  - i -> scope.i\n"
+                         "  - d -> scope.d\n  - pid -> scope.pid\n",
+                         3, kTight));
+}
+
+// The solver's error at rel_tol 1e-10, on outputs of order 1 to 10.
+constexpr double kPidTol = 1e-7;
+
+TEST(ContinuousTest, PidTermsOnARamp) {
+  RunResult r = RunPidTerms("{type: Ramp, slope: 1}");
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  const ScopeData& s = Scope(r);
+  auto p = [](double t) { return 2.5 * t; };
+  auto i = [](double t) { return 0.5 + 1.5 * t * t; };
+  auto d = [](double t) { return 0.2 * (1 - std::exp(-10 * t)); };
+  EXPECT_LT(MaxError(s, "p", p), kPidTol);
+  EXPECT_LT(MaxError(s, "i", i), kPidTol);
+  EXPECT_LT(MaxError(s, "d", d), kPidTol);
+  EXPECT_LT(MaxError(s, "pid", [&](double t) { return p(t) + i(t) + d(t); }), kPidTol);
+}
+
+TEST(ContinuousTest, PidTermsOnAStep) {
+  // A step at t = 0: the derivative term jumps to D N and decays as D N e^{-Nt}.
+  RunResult r = RunPidTerms("{type: Constant, value: 1}");
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  const ScopeData& s = Scope(r);
+  auto p = [](double) { return 2.5; };
+  auto i = [](double t) { return 0.5 + 3 * t; };
+  auto d = [](double t) { return 0.2 * 10 * std::exp(-10 * t); };
+  EXPECT_LT(MaxError(s, "p", p), kPidTol);
+  EXPECT_LT(MaxError(s, "i", i), kPidTol);
+  EXPECT_LT(MaxError(s, "d", d), kPidTol);
+  EXPECT_NEAR(s.At("d", 0), 2, 1e-12);  // the filter state starts at 0
+  EXPECT_LT(MaxError(s, "pid", [&](double t) { return p(t) + i(t) + d(t); }), kPidTol);
+}
+
+TEST(ContinuousTest, PidTermsOnASine) {
+  RunResult r = RunPidTerms("{type: Sine, frequency: 2}");
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  const ScopeData& s = Scope(r);
+  auto p = [](double t) { return 2.5 * std::sin(2 * t); };
+  auto i = [](double t) { return 0.5 + 3 * (1 - std::cos(2 * t)) / 2; };
+  auto d = [](double t) { return DerivativeOfSine(0.2, 10, 2, t); };
+  EXPECT_LT(MaxError(s, "p", p), kPidTol);
+  EXPECT_LT(MaxError(s, "i", i), kPidTol);
+  EXPECT_LT(MaxError(s, "d", d), kPidTol);
+  EXPECT_LT(MaxError(s, "pid", [&](double t) { return p(t) + i(t) + d(t); }), kPidTol);
+}
+
+TEST(ContinuousTest, PidFilterCoefficientN) {
+  // The derivative of a step through filters N = 5 and N = 1000 (the default 100 in between):
+  // D N e^{-Nt}; the larger N, the closer to an ideal derivative. Driven by a sine of frequency
+  // 1, N = 1000 is within 1e-3 relative of D cos t once the transient has died.
+  RunResult r = RunYaml(Diagram(R"(  e: {type: Constant, value: 1}
+  w: {type: Sine}
+  slow: {type: PID, P: 0, D: 0.5, N: 5}
+  fast: {type: PID, P: 0, D: 0.5, N: 1000}
+  dflt: {type: PID, P: 0, D: 0.5}
+  sine: {type: PID, P: 0, D: 0.5, N: 1000}
+  scope: {type: Scope, inputs: [slow, fast, dflt, sine]}
+)",
+                                "  - e -> slow, fast, dflt\n  - w -> sine\n  - slow -> scope.slow\n"
+                                "  - fast -> scope.fast\n  - dflt -> scope.dflt\n"
+                                "  - sine -> scope.sine\n",
+                                2, kTight));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  const ScopeData& s = Scope(r);
+  // Relative 1e-7 of the initial jump D N (2.5, 500, 50).
+  EXPECT_LT(MaxError(s, "slow", [](double t) { return 2.5 * std::exp(-5 * t); }), 2.5e-7);
+  EXPECT_LT(MaxError(s, "fast", [](double t) { return 500 * std::exp(-1000 * t); }), 5e-5);
+  EXPECT_LT(MaxError(s, "dflt", [](double t) { return 50 * std::exp(-100 * t); }), 5e-6);
+  EXPECT_LT(MaxError(s, "sine", [](double t) { return DerivativeOfSine(0.5, 1000, 1, t); }), 1e-7);
+  EXPECT_LT(MaxError(
+                s, "sine", [](double t) { return 0.5 * std::cos(t); }, 0.05),
+            1e-3 * 0.5);
+}
+
+// e = +1 until t = 3, then -1. An integrator with I = 1 limited to [-5, 1]:
+//   clamping:   y = t up to 1, held at 1 (the integrator stops) until 3, then 1 - (t - 3)
+//               down to -5 at t = 9, held there;
+//   plain:      the integrator winds up to 3 and the saturated output stays at 1 until
+//               t = 5 (6 - t = 1): the overshoot clamping avoids.
+double ClampedIntegral(double t) {
+  if (t <= 1) return t;
+  if (t <= 3) return 1;
+  return std::max(1 - (t - 3), -5.0);
+}
+double WoundUpIntegral(double t) { return std::clamp(t <= 3 ? t : 6 - t, -5.0, 1.0); }
+
+TEST(ContinuousTest, PidClampingAntiWindup) {
+  RunResult r = RunYaml(Diagram(R"(  e: {type: Step, time: 3, before: 1, after: -1}
+  zc: {type: PID, P: 0, I: 1, upper: 1, lower: -5}
+  direct: {type: PID, P: 0, I: 1, upper: 1, lower: -5, zero_crossing: false}
+  free: {type: PID, P: 0, I: 1}
+  sat: {type: Saturation, upper: 1, lower: -5}
+  pi: {type: PID, P: 1, I: 1, upper: 2}
+  scope: {type: Scope, inputs: [zc, direct, plain, pi]}
+)",
+                                "  - e -> zc, direct, free, pi\n  - free -> sat\n"
+                                "  - zc -> scope.zc\n  - direct -> scope.direct\n"
+                                "  - sat -> scope.plain\n  - pi -> scope.pi\n",
+                                10, kTight));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  const ScopeData& s = Scope(r);
+  // With zero crossings the saturation instants are located: 1e-7 (the solver's error).
+  EXPECT_LT(MaxError(s, "zc", ClampedIntegral), 1e-7);
+  // Evaluated directly the limits still hold, to the solver's handling of the kink: 1e-4.
+  EXPECT_LT(MaxError(s, "direct", ClampedIntegral), 1e-4);
+  // The plain integrator behind a Saturation winds up.
+  EXPECT_LT(MaxError(s, "plain", WoundUpIntegral), 1e-7);
+  EXPECT_NEAR(s.At("zc", 4), 0, 1e-7);
+  EXPECT_NEAR(s.At("plain", 4), 1, 1e-7);
+  // P = 1, I = 1, upper 2: v = e + z_i saturates at t = 1 (z_i = 1, held); after the step
+  // v = -1 + z_i = 0 leaves the limit and z_i falls: y = -(t - 3).
+  EXPECT_LT(MaxError(
+                s, "pi", [](double t) { return t <= 1  ? 1 + t
+                                               : t < 3 ? 2
+                                                       : -(t - 3); }, 0, 2.99),
+            1e-7);
+  EXPECT_LT(MaxError(
+                s, "pi", [](double t) { return -(t - 3); }, 3.01),
+            1e-7);
+}
+
+TEST(ContinuousTest, PidLimitErrors) {
+  std::string err = testing::CompileError(
+      Diagram("  e: {type: Constant, value: 1}\n  c: {type: PID, upper: -1, lower: 1}\n"
+              "  t: {type: Terminator}\n",
+              "  - e -> c\n  - c -> t\n"));
+  EXPECT_NE(err.find("lower"), std::string::npos) << err;
+  err = testing::CompileError(Diagram(
+      "  e: {type: Constant, value: 1}\n  c: {type: PID, D: 1, N: 0}\n  t: {type: Terminator}\n",
+      "  - e -> c\n  - c -> t\n"));
+  EXPECT_NE(err.find("N"), std::string::npos) << err;
+}
+
+// ============================== PadeDelay ==============================
+
+// The Pade coefficients of exp(-sT) of order n, ascending powers of s, from the ratio of
+// consecutive terms c_{k+1}/c_k = (n-k) / ((2n-k)(k+1)) * T (c_0 = 1): the denominator's; the
+// numerator's are (-1)^k times those. Computed in exact rational arithmetic for T = p/q.
+struct Rational {
+  long long num, den;
+};
+long long Gcd(long long a, long long b) { return b == 0 ? (a < 0 ? -a : a) : Gcd(b, a % b); }
+Rational Reduce(Rational r) {
+  long long g = Gcd(r.num, r.den);
+  return {r.num / g, r.den / g};
+}
+std::vector<Rational> PadeByRecursion(int n, long long t_num, long long t_den) {
+  std::vector<Rational> c{{1, 1}};
+  for (int k = 0; k < n; ++k) {
+    Rational r = c.back();
+    r = Reduce({r.num * (n - k) * t_num, r.den * (2 * n - k) * (k + 1) * t_den});
+    c.push_back(r);
+  }
+  return c;
+}
+
+TEST(ContinuousTest, PadeRecursionGivesTheKnownLowOrders) {
+  // The recursion itself, against textbook forms with T = 1: order 1 (1 - s/2)/(1 + s/2),
+  // order 2 denominator 1 + s/2 + s^2/12, order 3 1 + s/2 + s^2/10 + s^3/120.
+  auto c1 = PadeByRecursion(1, 1, 1), c2 = PadeByRecursion(2, 1, 1), c3 = PadeByRecursion(3, 1, 1);
+  EXPECT_EQ(c1[1].num * 2, c1[1].den);
+  EXPECT_EQ(c2[1].num * 2, c2[1].den);
+  EXPECT_EQ(c2[2].num * 12, c2[2].den);
+  EXPECT_EQ(c3[2].num * 10, c3[2].den);
+  EXPECT_EQ(c3[3].num * 120, c3[3].den);
+}
+
+// The step response of num/den (descending powers, distinct poles p_i, none at 0) by partial
+// fractions: G(0) + sum_i num(p_i) / (den'(p_i) p_i) e^{p_i t}. Independent of any
+// realisation (for the Pade denominators the companion matrix exponential is too badly
+// conditioned at order 6 to serve as a reference to 1e-7).
+double StepByResidues(const std::vector<double>& num, const std::vector<double>& den, double t) {
+  const int n = static_cast<int>(den.size()) - 1;
+  Eigen::VectorXd ascending(n + 1);
+  for (int k = 0; k <= n; ++k) ascending[k] = den[n - k];
+  Eigen::PolynomialSolver<double, Eigen::Dynamic> solver(ascending);
+  auto eval = [](const std::vector<double>& c, std::complex<double> s) {
+    std::complex<double> v = 0;
+    for (double ck : c) v = v * s + ck;  // Horner, descending
+    return v;
+  };
+  std::vector<double> dden;
+  for (int k = 0; k < n; ++k) dden.push_back(den[k] * (n - k));
+  std::complex<double> y = eval(num, 0) / eval(den, 0);
+  for (const std::complex<double>& p : solver.roots())
+    y += eval(num, p) / (eval(dden, p) * p) * std::exp(p * t);
+  return y.real();
+}
+
+TEST(ContinuousTest, PadeDelayOrdersOneToSixMatchThePadeFormula) {
+  // For each order, the block's step response against the step response of the transfer
+  // function whose coefficients the recursion gives (T = 3/10), by partial fractions. A step
+  // response determines a rational transfer function, so
+  // agreement to 1e-6 over [0, 3] checks the coefficients.
+  std::string blocks = "  u: {type: Constant, value: 1}\n";
+  std::string connections;
+  std::string inputs;
+  for (int n = 1; n <= 6; ++n) {
+    std::string name = "p" + std::to_string(n);
+    blocks += "  " + name + ": {type: PadeDelay, delay: 0.3, order: " + std::to_string(n) + "}\n";
+    connections += "  - u -> " + name + "\n  - " + name + " -> scope." + name + "\n";
+    inputs += (n > 1 ? ", " : "") + name;
+  }
+  blocks += "  scope: {type: Scope, inputs: [" + inputs + "]}\n";
+  RunResult r = RunYaml(Diagram(blocks, connections, 3, kTight));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  for (int n = 1; n <= 6; ++n) {
+    std::vector<Rational> c = PadeByRecursion(n, 3, 10);
+    std::vector<double> num(n + 1), den(n + 1);  // descending powers
+    for (int k = 0; k <= n; ++k) {
+      double ck = static_cast<double>(c[k].num) / static_cast<double>(c[k].den);
+      den[n - k] = ck;
+      num[n - k] = k % 2 == 0 ? ck : -ck;
+    }
+    // 1e-7: the solver's error at rel_tol 1e-10 on these stiffer systems (poles to ~ -40).
+    EXPECT_LT(MaxError(Scope(r), "p" + std::to_string(n),
+                       [&](double t) { return StepByResidues(num, den, t); }),
+              1e-7)
+        << "order " << n;
+    // The all-pass starts at its high-frequency gain (-1)^n and ends at the DC gain 1.
+    EXPECT_NEAR(Scope(r).At("p" + std::to_string(n), 0), n % 2 == 0 ? 1 : -1, 1e-12);
+    EXPECT_NEAR(Scope(r).At("p" + std::to_string(n), 3), 1, 1e-6);
+  }
+}
+
+TEST(ContinuousTest, PadeDelayOrderOneStepResponse) {
+  // G_D(s) = (-s + 21.46)/(s + 21.46) is order 1 with delay 2/21.46: 1 - 2 exp(-21.46 t).
+  RunResult r = RunYaml(
+      Diagram(R"(  u: {type: Constant, value: 1}
+  p: {type: PadeDelay, delay: 2 / 21.46}
+  zero: {type: PadeDelay, delay: 0, order: 4}
+  w: {type: Sine}
+  scope: {type: Scope, inputs: [y, z]}
+)",
+              "  - u -> p\n  - w -> zero\n  - p -> scope.y\n  - zero -> scope.z\n", 1, kTight));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  // 1e-8: the solver's error at rel_tol 1e-10.
+  EXPECT_LT(MaxError(Scope(r), "y", [](double t) { return 1 - 2 * std::exp(-21.46 * t); }), 1e-8);
+  // delay 0 is a pass-through (exactly).
+  EXPECT_LT(MaxError(Scope(r), "z", [](double t) { return std::sin(t); }), 1e-15);
+}
+
+TEST(ContinuousTest, PadeDelayParameterErrors) {
+  auto error = [](const std::string& params) {
+    return testing::CompileError(
+        Diagram("  u: {type: Constant, value: 1}\n  p: {type: PadeDelay, " + params +
+                    "}\n  t: {type: Terminator}\n",
+                "  - u -> p\n  - p -> t\n"));
+  };
+  EXPECT_NE(error("delay: 1, order: 11").find("order"), std::string::npos);
+  EXPECT_NE(error("delay: 1, order: 0").find("order"), std::string::npos);
+  EXPECT_NE(error("delay: -1").find("delay"), std::string::npos);
+  EXPECT_EQ(error("delay: 1, order: 10"), "");
+}
+
+// ============================== TransportDelay ==============================
+
+// sin(t - T) after T, `initial` before: the delayed sine.
+auto DelayedSine(double delay, double initial) {
+  return [=](double t) { return t < delay ? initial : std::sin(t - delay); };
+}
+
+TEST(ContinuousTest, TransportDelayOfASine) {
+  // Linear interpolation between recorded steps h errs by at most h^2/8 max|u''| = h^2/8. The
+  // run has one state (an integrator of the sine, so that the solver takes steps of its own
+  // size), with steps limited by max_step 0.01 here: error <= 1.25e-5.
+  RunResult r = RunYaml(Diagram(R"(  w: {type: Sine}
+  d: {type: TransportDelay, delay: 0.5, initial: 2}
+  x: {type: Integrator}
+  scope: {type: Scope, inputs: [y, x]}
+)",
+                                "  - w -> d, x\n  - d -> scope.y\n  - x -> scope.x\n", 10,
+                                ", max_step: 0.01"));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  EXPECT_LT(MaxError(Scope(r), "y", DelayedSine(0.5, 2)), 1.3e-5);
+  EXPECT_EQ(Scope(r).At("y", 0.49), 2);  // `initial` before t = delay, exactly
+}
+
+TEST(ContinuousTest, TransportDelayShorterThanTheSolverStep) {
+  // The integrator of a sine alone lets CVODE take steps of ~0.1 and more; a delay of 0.02
+  // caps them at 0.02 (DeclareMaxStep), so the interpolation error is <= 0.02^2/8 = 5e-5.
+  RunResult r = RunYaml(Diagram(R"(  w: {type: Sine}
+  d: {type: TransportDelay, delay: 0.02}
+  x: {type: Integrator}
+  scope: {type: Scope, inputs: [y, x]}
+)",
+                                "  - w -> d, x\n  - d -> scope.y\n  - x -> scope.x\n", 10));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  EXPECT_LT(MaxError(Scope(r), "y", DelayedSine(0.02, 0)), 5e-5);
+  // The integrator is unaffected: 1 - cos t to the solver's tolerance (rel_tol 1e-6).
+  EXPECT_LT(MaxError(Scope(r), "x", [](double t) { return 1 - std::cos(t); }), 1e-5);
+}
+
+TEST(ContinuousTest, TransportDelayWithATinyMaxStep) {
+  // max_step 1e-3: interpolation error <= 1e-6/8 = 1.25e-7 (plus the solver's error on the
+  // sine, none: the sine is a source).
+  RunResult r = RunYaml(Diagram(R"(  w: {type: Sine, frequency: 2}
+  d: {type: TransportDelay, delay: 0.7}
+  scope: {type: Scope, inputs: [y]}
+)",
+                                "  - w -> d\n  - d -> scope.y\n", 5, ", max_step: 0.001"));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  // |u''| = 4 for sin 2t: 4 * 1.25e-7 = 5e-7.
+  EXPECT_LT(MaxError(Scope(r), "y", [](double t) { return t < 0.7 ? 0 : std::sin(2 * (t - 0.7)); }),
+            5e-7);
+}
+
+TEST(ContinuousTest, TransportDelayInAFeedbackLoop) {
+  // x' = -x(t - 1), with the delay's output 1 before t = 1 (its `initial`), x(0) = 1. By the
+  // method of steps: x = 1 - t on [0, 1], x = t^2/2 - 2t + 3/2 on [1, 2], and on [2, 3]
+  // x = -1/2 - ∫_2^t ((s-1)^2/2 - 2(s-1) + 3/2) ds. The delay is not direct feedthrough, so
+  // this is no algebraic loop. max_step 0.01: interpolation error of x (|x''| <= 1) at most
+  // 1.25e-5, integrated over a second: 1e-4 at most.
+  RunResult r =
+      RunYaml(Diagram(R"(  d: {type: TransportDelay, delay: 1, initial: 1}
+  g: {type: Gain, gain: -1}
+  x: {type: Integrator, initial: 1}
+  scope: {type: Scope, inputs: [x]}
+)",
+                      "  - x -> d, scope.x\n  - d -> g\n  - g -> x\n", 3, ", max_step: 0.01"));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  auto exact = [](double t) {
+    if (t <= 1) return 1 - t;
+    if (t <= 2) return t * t / 2 - 2 * t + 1.5;
+    // ∫_2^t of (s-1)^2/2 - 2(s-1) + 3/2 ds = [(s-1)^3/6 - (s-1)^2 + 3s/2]_2^t
+    auto f = [](double s) { return std::pow(s - 1, 3) / 6 - (s - 1) * (s - 1) + 1.5 * s; };
+    return -0.5 - (f(t) - f(2));
+  };
+  EXPECT_LT(MaxError(Scope(r), "x", exact), 1e-4);
+}
+
+TEST(ContinuousTest, TransportDelayHistoryStaysBounded) {
+  // A run of 2000 s with steps of at most 0.01 (2e5 steps): the history holds a window of two
+  // delays, about 2 * 0.5 / 0.01 = 100 entries (a few more where steps are shorter), however
+  // long the run. Observed through a process-wide peak counter the block keeps for tests.
+  ResetTransportDelayPeakHistoryForTesting();
+  RunResult r = RunYaml(Diagram(R"(  w: {type: Sine}
+  d: {type: TransportDelay, delay: 0.5}
+  scope: {type: Scope, inputs: [y]}
+)",
+                                "  - w -> d\n  - d -> scope.y\n", 2000, ", max_step: 0.01", 1));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  EXPECT_GT(r.steps, 100000);
+  EXPECT_LE(TransportDelayPeakHistoryForTesting(), 110u);
+  EXPECT_GE(TransportDelayPeakHistoryForTesting(), 95u);
+  // And the output is still right at the end: 1.25e-5, as above.
+  EXPECT_LT(MaxError(Scope(r), "y", DelayedSine(0.5, 0), 1990), 1.3e-5);
+}
+
+TEST(ContinuousTest, TransportDelayWithRk4AndADelayShorterThanTheStep) {
+  // A fixed step of 0.01 and a delay of 0.004: RK4's stages ask for the input up to 0.006 past
+  // the last recorded step, which the block extrapolates linearly from the last two entries
+  // (error ~ (0.016)^2/2 ~ 1.3e-4 on a unit sine). 2e-4 it is.
+  RunResult r = RunYaml(Diagram(R"(  w: {type: Sine}
+  d: {type: TransportDelay, delay: 0.004}
+  x: {type: Integrator}
+  scope: {type: Scope, inputs: [y]}
+)",
+                                "  - w -> d\n  - d -> x\n  - x -> scope.y\n", 5,
+                                ", solver: rk4, step: 0.01"));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  // The integral of the delayed sine: 1 - cos(t - 0.004) - (1 - cos(0)) ... from t = 0.004.
+  EXPECT_LT(
+      MaxError(Scope(r), "y", [](double t) { return t < 0.004 ? 0 : 1 - std::cos(t - 0.004); }),
+      2e-4);
 }
 
 }  // namespace
