@@ -351,14 +351,19 @@ TEST(MathTest, SignCrossingsLocated) {
   // solver does exactly: all the error is where the crossings were located. Each misplaced
   // crossing by d seconds moves F by 2d, so |F - exact| <= 2e-9 per crossing passed means each
   // crossing located to within 1e-9 s. Loose tolerances on purpose: they do not matter here.
-  RunResult r = RunYaml(SignDiagram(true,
-                                    "stop_time: 10, output_interval: 0.01, rel_tol: 1e-3, "
-                                    "abs_tol: 1e-3, max_step: 0.1"));
-  ASSERT_EQ(r.exit_status, 0) << r.error;
-  SignErrors e = CheckSign(Scope(r));
-  EXPECT_LT(e.before_first, 1e-12);
-  EXPECT_LT(e.per_crossing, 2e-9);
-  EXPECT_GE(r.events, 3);  // the three crossings, each an event
+  // The fixed-step solvers locate crossings by bisection, the variable-step ones by CVODE.
+  for (const char* solver : {"bdf", "adams", "rk4", "euler"}) {
+    SCOPED_TRACE(solver);
+    RunResult r = RunYaml(SignDiagram(true, std::string("solver: ") + solver +
+                                                ", stop_time: 10, output_interval: 0.01, "
+                                                "rel_tol: 1e-3, abs_tol: 1e-3, max_step: 0.1, "
+                                                "step: 0.01"));
+    ASSERT_EQ(r.exit_status, 0) << r.error;
+    SignErrors e = CheckSign(Scope(r));
+    EXPECT_LT(e.before_first, 1e-12);
+    EXPECT_LT(e.per_crossing, 2e-9);
+    EXPECT_GE(r.events, 3);  // the three crossings, each an event
+  }
 }
 
 TEST(MathTest, SignWithoutZeroCrossingsStepsOverThem) {

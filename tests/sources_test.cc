@@ -92,13 +92,17 @@ TEST(SourcesTest, StepLevelsAndEdge) {
 
 TEST(SourcesTest, StepEdgeIsATimeEventLandedExactly) {
   // A Stop fed by the step ends the run at the first major step where the input is positive:
-  // the edge itself, since the solver must land on it. Tolerance: exact.
-  RunResult r = RunYaml(Diagram(R"(  s: {type: Step, time: 0.7318, before: -1, after: 1}
+  // the edge itself, since every solver must land on it. Tolerance: exact.
+  for (const char* solver : {"bdf", "adams", "rk4", "euler"}) {
+    SCOPED_TRACE(solver);
+    RunResult r = RunYaml(Diagram(R"(  s: {type: Step, time: 0.7318, before: -1, after: 1}
   stop: {type: Stop}
 )",
-                                "  - s -> stop\n", 5));
-  ASSERT_EQ(r.exit_status, 0) << r.error;
-  EXPECT_EQ(r.final_time, 0.7318);
+                                  "  - s -> stop\n", 5, 0.01,
+                                  std::string(", step: 0.01, solver: ") + solver));
+    ASSERT_EQ(r.exit_status, 0) << r.error;
+    EXPECT_EQ(r.final_time, 0.7318);
+  }
 }
 
 TEST(SourcesTest, StepAtStartTimeIsAfter) {
