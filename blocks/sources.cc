@@ -35,6 +35,7 @@ class Constant : public Block {
     if (v.is_matrix())
       throw ParamError("value", "expected a scalar or a vector, got " + v.ShapeName());
     value_ = v.vector();
+    if (value_.size() == 0) throw ParamError("value", "must not be empty");
     for (double x : value_)
       if (!std::isfinite(x)) throw ParamError("value", "must be finite, got " + v.ToString());
     DeclareOutput("out", static_cast<int>(value_.size()));

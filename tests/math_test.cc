@@ -219,6 +219,22 @@ TEST(MathTest, FcnSeveralInputsTimeAndWorkspace) {
   }
 }
 
+TEST(MathTest, FcnUsingTimeIsContinuousEvenOnAConstantInput) {
+  // Fed only by a Constant, an Fcn that uses t must still be evaluated at every instant (its
+  // sample time is continuous), while one that does not is constant. Tolerance 1e-12.
+  RunResult r = RunYaml(Diagram(R"(  c: {type: Constant, value: 2}
+  f: {type: Fcn, expr: "u*t + 1"}
+  g: {type: Fcn, expr: "u*3"}
+  scope: {type: Scope, inputs: [f, g]}
+)",
+                                "  - c -> f, g\n  - f -> scope.f\n  - g -> scope.g\n"));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  for (const auto& row : Scope(r).rows) {
+    EXPECT_NEAR(row[1], 2 * row[0] + 1, 1e-12) << "t=" << row[0];
+    EXPECT_EQ(row[2], 6);
+  }
+}
+
 TEST(MathTest, FcnBadExpressions) {
   auto error = [](const std::string& fcn) {
     return CompileError(

@@ -66,6 +66,12 @@ TEST(SourcesTest, ConstantRejectsMatrix) {
   EXPECT_NE(err.find("matrix"), std::string::npos) << err;
 }
 
+TEST(SourcesTest, ConstantRejectsEmptyList) {
+  std::string err = testing::CompileError(
+      Diagram("  a: {type: Constant, value: []}\n  t: {type: Terminator}\n", "  - a -> t\n"));
+  EXPECT_NE(err.find("value"), std::string::npos) << err;
+}
+
 TEST(SourcesTest, ConstantValueIsRequired) {
   std::string err = testing::CompileError(
       Diagram("  a: {type: Constant}\n  t: {type: Terminator}\n", "  - a -> t\n"));
