@@ -229,28 +229,28 @@ void Evaluator::SolveLoop(int loop_index, bool major, bool* modes_changed) {
   // Newton's method with a finite-difference Jacobian, kept between calls while it converges
   // (a linear loop converges in one step and never needs a new one).
   const double tol = 1e-12;
-  bool fresh = false;
-  for (int iter = 0; iter < 50; ++iter) {
+  double previous_norm = kInfinity;
+  for (int iter = 0; iter < 100; ++iter) {
     LoopResidual(loop, w.z, false, &w.r);
     ++loop_iterations_;
-    double scale = 1.0 + w.z.lpNorm<Eigen::Infinity>();
-    if (!w.r.allFinite()) break;
-    if (w.r.lpNorm<Eigen::Infinity>() <= tol * scale) {
+    const double scale = 1.0 + w.z.lpNorm<Eigen::Infinity>();
+    const double norm = w.r.lpNorm<Eigen::Infinity>();
+    if (!std::isfinite(norm)) break;
+    if (norm <= tol * scale) {
       ScatterUnknowns(loop, w.z);
       // One last pass so every loop signal is consistent with the solution.
       for (int b : loop.order) cd_.flat.blocks[b].block->CalcOutputs(contexts_[b]);
       return;
     }
-    if (!w.have_jacobian || (iter >= 3 && !fresh)) {
-      UpdateJacobian(loop, w, false);
-      fresh = true;
-    }
+    // A kept Jacobian that no longer gives fast convergence is renewed at the current point.
+    if (!w.have_jacobian || norm > 0.25 * previous_norm) UpdateJacobian(loop, w, false);
+    previous_norm = norm;
     w.z -= w.lu.solve(w.r);
   }
   std::string names;
   for (int b : loop.order) names += (names.empty() ? "" : ", ") + cd_.flat.blocks[b].name;
   throw SimulationError(run_.time, "the algebraic loop through " + names +
-                                       " did not converge at t = " + FormatDouble(run_.time));
+                                       " did not converge");
 }
 
 }  // namespace wiresim

@@ -188,14 +188,30 @@ class Simulator::Impl {
         std::string name = block >= 0 ? cd_.flat.blocks[block].name : "?";
         throw SimulationError(
             t, "block '" + name + "': " + std::to_string(consecutive_crossings_) +
-                   " consecutive zero crossings at t = " + FormatDouble(t) +
-                   " (a signal chattering across zero, as a sliding mode on sgn does; give the "
+                   " consecutive zero crossings (a signal chattering across zero, as a sliding mode on sgn does; give the "
                    "law a boundary layer, or raise max_consecutive_zero_crossings)");
       }
     } else {
       consecutive_crossings_ = 1;
     }
     last_crossing_ = t;
+  }
+
+  // A solution that blows up in finite time makes CVODE take ever smaller steps towards the
+  // singularity without failing; in one-step mode its own step limit never trips. Fail when
+  // the state is no longer finite, or when time stops advancing.
+  void CheckProgress(double t_before, double t_after) {
+    for (int i = 0; i < n_; ++i) {
+      if (!std::isfinite(x_[i]))
+        throw SimulationError(t_after, "the state is no longer finite (a finite-time blow-up?)");
+    }
+    if (t_after - t_before <= 4 * TimeTolerance(t_after)) {
+      if (++stalled_steps_ > 1000)
+        throw SimulationError(t_after, "the step size fell below the time resolution (a "
+                                           "singularity or a finite-time blow-up?)");
+    } else {
+      stalled_steps_ = 0;
+    }
   }
 
   void CheckInterrupt(double t) {
@@ -260,8 +276,8 @@ class Simulator::Impl {
         int flag = cvode.Step(t_event, &tret);
         if (callback_error_) std::rethrow_exception(callback_error_);
         if (flag < 0)
-          throw SimulationError(tret, "the solver failed at t = " + FormatDouble(tret) + ": " +
-                                          CvodeIntegrator::FlagName(flag) + Advice(flag));
+          throw SimulationError(tret, "CVODE gave up with " + CvodeIntegrator::FlagName(flag) +
+                                          Advice(flag));
         bool at_event = flag == CV_TSTOP_RETURN || tret >= t_event - TimeTolerance(t_event);
         if (at_event) tret = t_event;
         bool is_root = flag == CV_ROOT_RETURN;
@@ -269,6 +285,7 @@ class Simulator::Impl {
                            [&](double tg, double* out) { cvode.Interpolate(tg, out); });
         if (callback_error_) std::rethrow_exception(callback_error_);
         std::copy(cvode.state(), cvode.state() + n_, x_.begin());
+        CheckProgress(t, tret);
         t = tret;
         if (is_root) {
           cvode.RootDirections(dirs_.data());
@@ -441,6 +458,7 @@ class Simulator::Impl {
   double stop_time_ = 0;
   double last_crossing_ = -kInfinity;
   int consecutive_crossings_ = 0;
+  int stalled_steps_ = 0;
   std::exception_ptr callback_error_;
 };
 

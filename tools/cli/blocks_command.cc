@@ -113,7 +113,9 @@ int Blocks(const std::string& type, bool markdown) {
       family = info->family;
       std::cout << family << ":\n";
     }
-    std::string first = info->description.substr(0, info->description.find(". ") + 1);
+    size_t end = info->description.find(". ");
+    std::string first = end == std::string::npos ? info->description
+                                                 : info->description.substr(0, end + 1);
     std::cout << "  " << info->name << std::string(info->name.size() < 16 ? 16 - info->name.size() : 1, ' ')
               << first << "\n";
   }
