@@ -103,12 +103,7 @@ Eigen::VectorXd ParallelPidCharacteristicPolynomial(const TwbmrLinear& plant, co
 //   integral speed is paid in overshoot. q_xi = 10 puts the integral pole at -0.2 but gives 25-45 %
 //   overshoot and settling beyond 15 s; q_xi = 30 with q_x = 100, q_xdot = 0 settles in 8.2 s but
 //   overshoots 38 %. The integral here only removes offsets from constant disturbances, slowly.
-LqrDesignOptions DefaultPidLqrOptions() {
-  LqrDesignOptions o;
-  o.q_diag << 200, 300, 100, 1, 0.01;
-  o.r = 1;
-  return o;
-}
+LqrDesignOptions DefaultPidLqrOptions() { return LqrDesignOptions{}; }
 
 PidLqrDesign DesignPidLqr(const TwbmrLinear& plant, const Eigen::MatrixXd& Q,
                           const Eigen::MatrixXd& R, double step_m, double horizon_s, double dt_s) {

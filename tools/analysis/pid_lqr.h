@@ -73,12 +73,14 @@ Eigen::VectorXcd ParallelPidClosedLoopPoles(const TwbmrLinear& plant, const PidG
 Eigen::VectorXd ParallelPidCharacteristicPolynomial(const TwbmrLinear& plant,
                                                     const PidGains& gains);
 
-// The inputs of a design. Defaults: see DefaultPidLqrOptions() in pid_lqr.cc for the reasoning.
+// The inputs of a design. The defaults are the chosen design (the same as DefaultPidLqrOptions();
+// the reasoning is next to it in pid_lqr.cc): Q = diag(200, 300, 100, 1, 0.01), R = 1.
 struct LqrDesignOptions {
   TwbmrParams params;
   // Diagonal of Q, in the order of z: [x - x_d (m), xdot (m/s), theta (rad), thetadot (rad/s),
   // integral of x - x_d (m s)].
-  Eigen::Matrix<double, 5, 1> q_diag = (Eigen::Matrix<double, 5, 1>() << 1, 0, 0, 0, 0).finished();
+  Eigen::Matrix<double, 5, 1> q_diag =
+      (Eigen::Matrix<double, 5, 1>() << 200, 300, 100, 1, 0.01).finished();
   double r = 1;  // weight on Va^2 (V^-2)
   // The step used to judge the design: x_d jumps by step_m at t = 0, from rest upright.
   double step_m = 1.0;
