@@ -61,8 +61,9 @@ class Twbmr : public Block {
     J_ = Ip_ + Mp_ * l_ * l_;
     // The determinant beta*J - (Mp*l*cos)^2 is smallest at cos = +-1, where it is the paper's
     // alpha = Ip*beta + 2*Mp*l^2*(Mw + Iw/r^2); it must stay positive for the pair to be
-    // solvable at every angle. With Mp > 0 it is zero only when Ip, Mw and Iw all are.
-    if (!(beta_ * J_ - Mp_ * Mp_ * l_ * l_ > 0))
+    // solvable at every angle. With Mp > 0 it is zero only when Ip, Mw and Iw all are (then,
+    // in floating point, only nearly zero: hence the relative test).
+    if (!(beta_ * J_ - Mp_ * Mp_ * l_ * l_ > 1e-12 * beta_ * J_))
       throw ParamError("Ip", "the mass matrix is singular (Ip, Mw and Iw are all zero)");
     DeclareInput("Va", 1, false);
     DeclareInputWithDefault("F", 1, false, 0.0);
