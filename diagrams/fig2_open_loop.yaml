@@ -36,7 +36,7 @@ parameters:
   B: [[0], [b2], [0], [b4]]
 
 simulation:
-  stop_time: 0.5      # long enough to see both fall; the linear theta is ~13 rad by then
+  stop_time: 0.5      # long enough to see both fall; the linear theta is 17.6 rad by then
   rel_tol: 1e-8
   abs_tol: 1e-10
   output_interval: 0.005
