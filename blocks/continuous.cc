@@ -422,12 +422,23 @@ BlockTypeInfo PadeDelayInfo() {
 //   in (inherited or 1; not feedthrough) -> [ x' = u, lower <= x <= upper ] -> out (width of
 //   `initial` if a vector, else inherited; width 1 when nothing else decides)
 //
-// With a finite limit, x is held at it while u pushes outwards. With zero_crossing, each element
-// has a mode (free, at upper, at lower) frozen between major steps and two ZC functions:
+// With a finite limit, x is held at it while u pushes outwards. Each element has a mode (free,
+// at upper, at lower), frozen between major steps so that the right-hand side stays smooth.
+// With zero_crossing, the mode changes where the solver locates a crossing of
 //   free:     x - upper (rising: hold at upper),  x - lower (falling: hold at lower)
 //   held:     u (crossing back inwards: free),    a constant 1
-// At the located crossing the state is set exactly to the limit. Without zero_crossing the
-// limits act directly: x' = 0 at or beyond a limit while u pushes outwards, the output clamped.
+// and the state is set exactly to the limit there. Without zero_crossing nothing is located and
+// there are no events: the modes change at major steps only (as Simulink's do when its
+// zero-crossing detection is cleared), the output is clamped, a state found beyond a limit at
+// a major step is put back on it, and a held state follows u as soon as u turns inwards
+// (x' = min(u, 0) at the upper limit), so the release needs no major step.
+//
+// A state may also pass a limit between two major steps unseen (without zero_crossing, or
+// when it starts exactly on a limit, where the solver reports no root). The block cannot write
+// its states at a major step, so it keeps a per-element offset instead: the integrated state
+// minus the block's state, re-set at the major step so that the block's state is back on the
+// limit. The offset is a discrete state changed only at major steps, with a mode change, so the
+// engine re-initialises the solver there.
 class Integrator : public Block {
  public:
   explicit Integrator(const BlockParams& p) {
@@ -440,7 +451,7 @@ class Integrator : public Block {
       throw ParamError(
           "lower", "the lower limit " + Fmt(lower_) + " is above the upper limit " + Fmt(upper_));
     limited_ = std::isfinite(upper_) || std::isfinite(lower_);
-    use_modes_ = limited_ && p.Bool("zero_crossing");
+    locate_ = limited_ && p.Bool("zero_crossing");
     DeclareInput("in", kInheritedWidth, /*direct_feedthrough=*/false);
     DeclareOutput("out", scalar_initial_ ? kInheritedWidth : static_cast<int>(initial_.size()));
     DeclareSampleTime(SampleTime::Continuous());
@@ -457,8 +468,9 @@ class Integrator : public Block {
   void Setup() override {
     width_ = ResolvedWidth(*this, "Integrator");
     DeclareContinuousStates(width_, IndexedNames("x", width_));
-    if (use_modes_) DeclareZeroCrossings(2 * width_);
+    if (locate_) DeclareZeroCrossings(2 * width_);
     mode_.assign(width_, Mode::kFree);
+    offset_.assign(width_, 0.0);
   }
 
   void Start(Context& ctx) override {
@@ -466,34 +478,45 @@ class Integrator : public Block {
     for (int i = 0; i < width_; ++i)
       x[i] = std::clamp(scalar_initial_ ? initial_[0] : initial_[i], lower_, upper_);
     std::fill(mode_.begin(), mode_.end(), Mode::kFree);
+    std::fill(offset_.begin(), offset_.end(), 0.0);
   }
 
   void CalcOutputs(Context& ctx) override {
     std::span<const double> x = ctx.state();
     std::span<double> y = ctx.output(0);
     for (int i = 0; i < width_; ++i) {
-      if (use_modes_) {
-        y[i] = mode_[i] == Mode::kUpper ? upper_ : mode_[i] == Mode::kLower ? lower_ : x[i];
+      const double xi = x[i] - offset_[i];
+      if (!locate_) {
+        y[i] = limited_ ? std::clamp(xi, lower_, upper_) : xi;
+      } else if (mode_[i] == Mode::kFree) {
+        y[i] = xi;  // as is, smooth: the crossing is located
       } else {
-        y[i] = limited_ ? std::clamp(x[i], lower_, upper_) : x[i];
+        y[i] = mode_[i] == Mode::kUpper ? upper_ : lower_;
       }
     }
   }
 
+  // Never a function of the state's value, only of the mode: a derivative that switches on x
+  // gives the solver a finite-difference Jacobian of u / (tiny), which it keeps for many steps
+  // and which then freezes the state.
   void CalcDerivatives(Context& ctx) override {
-    std::span<const double> x = ctx.state();
     std::span<const double> u = ctx.input(0);
     std::span<double> xdot = ctx.derivatives();
     const bool broadcast = u.size() == 1;
     for (int i = 0; i < width_; ++i) {
       const double ui = u[broadcast ? 0 : i];
-      bool held;
-      if (use_modes_) {
-        held = mode_[i] != Mode::kFree;
-      } else {
-        held = (x[i] >= upper_ && ui > 0) || (x[i] <= lower_ && ui < 0);
+      switch (mode_[i]) {
+        case Mode::kFree:
+          xdot[i] = ui;
+          break;
+        // Located: held until the release is located. Else the release happens as u turns.
+        case Mode::kUpper:
+          xdot[i] = locate_ ? 0 : std::min(ui, 0.0);
+          break;
+        case Mode::kLower:
+          xdot[i] = locate_ ? 0 : std::max(ui, 0.0);
+          break;
       }
-      xdot[i] = held ? 0 : ui;
     }
   }
 
@@ -503,8 +526,9 @@ class Integrator : public Block {
     const bool broadcast = u.size() == 1;
     for (int i = 0; i < width_; ++i) {
       if (mode_[i] == Mode::kFree) {
-        g[2 * i] = std::isfinite(upper_) ? x[i] - upper_ : -1;
-        g[2 * i + 1] = std::isfinite(lower_) ? x[i] - lower_ : 1;
+        const double xi = x[i] - offset_[i];
+        g[2 * i] = std::isfinite(upper_) ? xi - upper_ : -1;
+        g[2 * i + 1] = std::isfinite(lower_) ? xi - lower_ : 1;
       } else {
         g[2 * i] = u[broadcast ? 0 : i];
         g[2 * i + 1] = 1;
@@ -512,41 +536,45 @@ class Integrator : public Block {
     }
   }
 
-  // At every major step the modes follow the state and the input. A state at a limit with an
-  // input of exactly zero is held: a free state sitting on its limit would give a ZC function
-  // that is zero where the solver restarts, and the solver reports no root there.
+  // At every major step a state beyond a limit is put back on it (through the offset), and, with
+  // located crossings, the modes follow the state and the input. A state on a limit with an
+  // input of exactly zero is held: a free state sitting on its limit gives a ZC function that
+  // is zero where the solver restarts, and the solver reports no root there.
   bool UpdateModes(Context& ctx) override {
-    if (!use_modes_) return false;
+    if (!limited_) return false;
     std::span<const double> x = ctx.state();
     std::span<const double> u = ctx.input(0);
     const bool broadcast = u.size() == 1;
     bool changed = false;
     for (int i = 0; i < width_; ++i) {
-      const double ui = u[broadcast ? 0 : i];
-      Mode m = mode_[i];
-      switch (m) {
-        case Mode::kFree:
-          if (x[i] >= upper_ && ui >= 0) {
-            m = Mode::kUpper;
-          } else if (x[i] <= lower_ && ui <= 0) {
-            m = Mode::kLower;
-          }
-          break;
-        case Mode::kUpper:
-          if (ui < 0) m = Mode::kFree;
-          break;
-        case Mode::kLower:
-          if (ui > 0) m = Mode::kFree;
-          break;
+      if (mode_[i] != Mode::kFree) {
+        const double ui = u[broadcast ? 0 : i];
+        if ((mode_[i] == Mode::kUpper && ui < 0) || (mode_[i] == Mode::kLower && ui > 0)) {
+          mode_[i] = Mode::kFree;
+          changed = true;
+        }
+        continue;
       }
-      changed |= m != mode_[i];
-      mode_[i] = m;
+      const double xi = x[i] - offset_[i];
+      if (xi > upper_ || xi < lower_) {
+        offset_[i] = x[i] - (xi > upper_ ? upper_ : lower_);
+        changed = true;
+      }
+      const double xc = x[i] - offset_[i];
+      const double ui = u[broadcast ? 0 : i];
+      if (xc >= upper_ && ui >= 0) {
+        mode_[i] = Mode::kUpper;
+        changed = true;
+      } else if (xc <= lower_ && ui <= 0) {
+        mode_[i] = Mode::kLower;
+        changed = true;
+      }
     }
     return changed;
   }
 
   void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
-    if (!use_modes_) return;
+    if (!locate_) return;
     std::span<double> x = ctx.mutable_state();
     for (int i = 0; i < width_; ++i) {
       const int d_first = directions[2 * i], d_second = directions[2 * i + 1];
@@ -554,10 +582,10 @@ class Integrator : public Block {
         case Mode::kFree:
           if (d_first > 0) {
             mode_[i] = Mode::kUpper;
-            x[i] = upper_;
+            x[i] = upper_ + offset_[i];
           } else if (d_second < 0) {
             mode_[i] = Mode::kLower;
-            x[i] = lower_;
+            x[i] = lower_ + offset_[i];
           }
           break;
         case Mode::kUpper:
@@ -577,9 +605,10 @@ class Integrator : public Block {
   bool scalar_initial_ = true;
   double upper_ = kInfinity, lower_ = -kInfinity;
   bool limited_ = false;
-  bool use_modes_ = false;
+  bool locate_ = false;
   int width_ = 0;
   std::vector<Mode> mode_;
+  std::vector<double> offset_;  // integrated state minus the block's state, per element
 };
 
 BlockTypeInfo IntegratorInfo() {
@@ -589,7 +618,9 @@ BlockTypeInfo IntegratorInfo() {
   info.description =
       "x' = u, out = x, elementwise. With a finite `upper` or `lower`, the state is held at the "
       "limit while the input pushes it outwards and released when the input turns back (ZC: "
-      "the crossing is located and the state set exactly to the limit). The width is that of "
+      "the crossing is located and the state set exactly to the limit; with zero_crossing: "
+      "false the limits are applied at major steps, and the output clamped in between). The width "
+      "is that of "
       "`initial` when it is a vector, else inherited, and 1 when nothing else decides (a loop of "
       "integrators and gains). An initial state outside the limits starts at the nearer limit.";
   info.params = {

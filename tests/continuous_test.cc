@@ -672,5 +672,186 @@ TEST(ContinuousTest, TransportDelayWithRk4AndADelayShorterThanTheStep) {
       2e-4);
 }
 
+// ============================== Integrator ==============================
+
+// A test-only sink that records (t, in) at every major step (CompleteMajorStep: after every
+// accepted step and every event), so that tests can see where the solver's major points are.
+class MajorStepProbe : public Block {
+ public:
+  explicit MajorStepProbe(const BlockParams& p) : name_(p.block_name()) {
+    DeclareInput("in", 1, /*direct_feedthrough=*/false);
+  }
+  void CalcOutputs(Context& /*ctx*/) override {}
+  void CompleteMajorStep(Context& ctx) override {
+    Log()[name_].push_back({ctx.time(), ctx.input_scalar(0)});
+  }
+  static std::map<std::string, std::vector<std::pair<double, double>>>& Log() {
+    static std::map<std::string, std::vector<std::pair<double, double>>> log;
+    return log;
+  }
+
+ private:
+  std::string name_;
+};
+
+BlockTypeInfo MajorStepProbeInfo() {
+  BlockTypeInfo info;
+  info.name = "TestMajorStepProbe";
+  info.family = "Test";
+  info.description = "Test only: records its input at every major step.";
+  info.inputs = {{"in", "1", "no", "the signal recorded"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<MajorStepProbe>(p); };
+  return info;
+}
+WIRESIM_REGISTER_BLOCK(MajorStepProbeInfo);
+
+TEST(ContinuousTest, IntegratorUnlimitedScalarVectorAndLoop) {
+  // x' = cos t: sin t; a vector initial state [1, 2] fed [1, -1]: [1 + t, 2 - t]; a pure loop
+  // x' = -x through a Gain (no width anywhere: the integrator's default width 1): e^{-t}.
+  RunResult r = RunYaml(Diagram(R"(  w: {type: Sine, phase: pi / 2}
+  x: {type: Integrator}
+  c: {type: Constant, value: [1, -1]}
+  v: {type: Integrator, initial: [1, 2]}
+  g: {type: Gain, gain: -1}
+  e: {type: Integrator, initial: 1}
+  scope: {type: Scope, inputs: [x, v, e]}
+)",
+                                "  - w -> x\n  - c -> v\n  - e -> g\n  - g -> e\n"
+                                "  - x -> scope.x\n  - v -> scope.v\n  - e -> scope.e\n",
+                                3, kTight));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  const ScopeData& s = Scope(r);
+  // 1e-8: the solver's error at rel_tol 1e-10.
+  EXPECT_LT(MaxError(s, "x", [](double t) { return std::sin(t); }), 1e-8);
+  EXPECT_LT(MaxError(s, "v[1]", [](double t) { return 1 + t; }), 1e-8);
+  EXPECT_LT(MaxError(s, "v[2]", [](double t) { return 2 - t; }), 1e-8);
+  EXPECT_LT(MaxError(s, "e", [](double t) { return std::exp(-t); }), 1e-8);
+}
+
+// x' = cos t, x(0) = 0, limits [-0.5, 0.5]. The state follows sin t to 0.5 at pi/6, is held
+// while cos t > 0 (to pi/2), falls as sin t - 0.5 to -0.5 at pi, is held to 3pi/2, rises as
+// sin t + 0.5 to 0.5 at 2pi, is held to 5pi/2, falls as sin t - 0.5 to -0.5 at 3pi, and is held
+// to the end (10 < 7pi/2).
+double LimitedSine(double t) {
+  if (t <= kPi / 6) return std::sin(t);
+  if (t <= kPi / 2) return 0.5;
+  if (t <= kPi) return std::sin(t) - 0.5;
+  if (t <= 1.5 * kPi) return -0.5;
+  if (t <= 2 * kPi) return std::sin(t) + 0.5;
+  if (t <= 2.5 * kPi) return 0.5;
+  if (t <= 3 * kPi) return std::sin(t) - 0.5;
+  return -0.5;
+}
+
+std::string LimitedIntegratorDiagram(bool zero_crossing, const std::string& settings = kTight) {
+  return Diagram(std::string(R"(  w: {type: Sine, phase: pi / 2}
+  x: {type: Integrator, upper: 0.5, lower: -0.5, zero_crossing: )") +
+                     (zero_crossing ? "true" : "false") + R"(}
+  probe: {type: TestMajorStepProbe}
+  scope: {type: Scope, inputs: [x]}
+)",
+                 "  - w -> x\n  - x -> scope.x, probe\n", 10, settings);
+}
+
+TEST(ContinuousTest, IntegratorLimitsLocateTheCrossings) {
+  MajorStepProbe::Log().clear();
+  RunResult r = RunYaml(LimitedIntegratorDiagram(true));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  // Between the instants, the trajectory: 1e-9 (the solver's error at rel_tol 1e-10). An error
+  // e in the state moves an entry by e / |u| (|u| = 1 at pi, 2pi, 3pi), hence the tight run.
+  EXPECT_LT(MaxError(Scope(r), "x", LimitedSine), 1e-9);
+
+  // Every analytic switching instant is a major step, to 1e-9 s: the entries (x reaching a
+  // limit, located on x - limit) and the releases (u = cos t crossing zero, located on u).
+  const std::vector<std::pair<double, double>>& log = MajorStepProbe::Log()["probe"];
+  ASSERT_FALSE(log.empty());
+  struct Hold {
+    double from, to, level;
+  };
+  const std::vector<Hold> holds = {{kPi / 6, kPi / 2, 0.5},
+                                   {kPi, 1.5 * kPi, -0.5},
+                                   {2 * kPi, 2.5 * kPi, 0.5},
+                                   {3 * kPi, 10, -0.5}};
+  auto nearest = [&](double t) {
+    double best = 1e300;
+    for (const auto& [tm, y] : log) best = std::min(best, std::abs(tm - t));
+    return best;
+  };
+  for (const Hold& h : holds) {
+    EXPECT_LT(nearest(h.from), 1e-9) << "entry at " << h.from;
+    if (h.to < 10) {
+      EXPECT_LT(nearest(h.to), 1e-9) << "release at " << h.to;
+    }
+    // The first major point at the limit is the located entry (the state set exactly to it),
+    // and every major point inside the hold is exactly at the limit.
+    double first_at_limit = 1e300;
+    for (const auto& [tm, y] : log) {
+      if (tm > h.from - 0.1 && tm < h.to && y == h.level)
+        first_at_limit = std::min(first_at_limit, tm);
+      if (tm > h.from + 1e-9 && tm < h.to - 1e-9) {
+        EXPECT_EQ(y, h.level) << "at t = " << tm;
+      }
+    }
+    EXPECT_NEAR(first_at_limit, h.from, 1e-9);
+  }
+  // Between holds (a little after a release, where x leaves the limit quadratically), the
+  // state is strictly inside the limits.
+  for (const auto& [tm, y] : log) {
+    bool inside_hold = false;
+    for (const Hold& h : holds) inside_hold |= tm > h.from - 1e-9 && tm < h.to + 1e-4;
+    if (!inside_hold) {
+      EXPECT_LT(y, 0.5) << "at t = " << tm;
+      EXPECT_GT(y, -0.5) << "at t = " << tm;
+    }
+  }
+}
+
+TEST(ContinuousTest, IntegratorLimitsWithoutZeroCrossings) {
+  // zero_crossing: false locates nothing: no events (7 fewer than with them: 4 entries and 3
+  // releases) and no major step lands on the instants. The modes change at major steps only:
+  // the state overshoots a limit until the next major step (the output is clamped meanwhile,
+  // and the state put back on the limit there), and a held state follows u as soon as it turns
+  // inwards, so the kinks cost only the solver's own error: 1e-6 at rel_tol 1e-8 (observed
+  // 5e-8).
+  RunResult with = RunYaml(LimitedIntegratorDiagram(true));
+  MajorStepProbe::Log().clear();
+  RunResult without = RunYaml(LimitedIntegratorDiagram(false, ", rel_tol: 1e-8, abs_tol: 1e-10"));
+  ASSERT_EQ(with.exit_status, 0) << with.error;
+  ASSERT_EQ(without.exit_status, 0) << without.error;
+  EXPECT_EQ(with.events - without.events, 7);
+  EXPECT_LT(MaxError(Scope(without), "x", LimitedSine), 1e-6);
+  for (double y : Scope(without).Column("x")) {
+    EXPECT_LE(y, 0.5);
+    EXPECT_GE(y, -0.5);
+  }
+  // No major point within 1e-9 of the entry at pi (it is not located).
+  double closest = 1e300;
+  for (const auto& [tm, y] : MajorStepProbe::Log()["probe"])
+    closest = std::min(closest, std::abs(tm - kPi));
+  EXPECT_GT(closest, 1e-9);
+}
+
+TEST(ContinuousTest, IntegratorStartsAtAndOnItsLimits) {
+  // initial 2 with upper 1 starts at 1 and is held while u = 1 > 0; u = cos t then... here
+  // u = 1 - t: held until t = 1, then x = 1 - (t - 1)^2 / 2.
+  RunResult r = RunYaml(Diagram(R"(  u: {type: Ramp, slope: -1, initial: 1}
+  x: {type: Integrator, initial: 2, upper: 1}
+  scope: {type: Scope, inputs: [x]}
+)",
+                                "  - u -> x\n  - x -> scope.x\n", 3, kTight));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  EXPECT_LT(
+      MaxError(Scope(r), "x", [](double t) { return t <= 1 ? 1 : 1 - (t - 1) * (t - 1) / 2; }),
+      1e-8);
+}
+
+TEST(ContinuousTest, IntegratorLimitErrors) {
+  std::string err = testing::CompileError(
+      Diagram("  u: {type: Constant, value: 1}\n  x: {type: Integrator, upper: 0, lower: 1}\n"
+              "  t: {type: Terminator}\n",
+              "  - u -> x\n  - x -> t\n"));
+  EXPECT_NE(err.find("lower"), std::string::npos) << err;
+}
+
 }  // namespace
 }  // namespace wiresim
