@@ -645,9 +645,11 @@ BlockTypeInfo IntegratorInfo() {
 // `initial`) and the derivative filter z_d (z_d' = N (D e - z_d), starting at 0, so the
 // derivative term N (D e - z_d) is D N s/(s+N) e). Unclamped output v = P e + z_i + N(D e - z_d).
 // With finite limits the output is v clamped to [lower, upper], and the integrator stops while
-// the output is saturated and I e would drive it further in (clamping anti-windup). With
-// zero_crossing the saturation (none, upper, lower) and the stop are modes frozen between major
-// steps, with ZC functions v - upper, v - lower and, while saturated, I e.
+// the output is saturated and I e would drive it further in (clamping anti-windup). The
+// saturation (none, upper, lower) and the stop are modes frozen between major steps. With
+// zero_crossing their changes are located, on ZC functions v - upper, v - lower and, while
+// saturated, I e; without, they change at major steps only, the output is v clamped, and a
+// stopped integrator resumes as soon as I e turns inwards.
 class Pid : public Block {
  public:
   explicit Pid(const BlockParams& p)
@@ -666,7 +668,7 @@ class Pid : public Block {
       throw ParamError(
           "lower", "the lower limit " + Fmt(lower_) + " is above the upper limit " + Fmt(upper_));
     limited_ = std::isfinite(upper_) || std::isfinite(lower_);
-    use_modes_ = limited_ && p.Bool("zero_crossing");
+    locate_ = limited_ && p.Bool("zero_crossing");
     DeclareInput("in", 1, /*direct_feedthrough=*/p_ != 0 || d_ != 0);
     DeclareOutput("out", 1);
     DeclareSampleTime(SampleTime::Continuous());
@@ -674,7 +676,7 @@ class Pid : public Block {
 
   void Setup() override {
     DeclareContinuousStates(2, {"integrator", "filter"});
-    if (use_modes_) DeclareZeroCrossings(3);
+    if (locate_) DeclareZeroCrossings(3);
   }
 
   void Start(Context& ctx) override {
@@ -688,7 +690,7 @@ class Pid : public Block {
   void CalcOutputs(Context& ctx) override {
     const double v = Unclamped(ctx);
     double y = v;
-    if (use_modes_) {
+    if (locate_) {
       if (saturation_ == Saturation::kUpper) y = upper_;
       if (saturation_ == Saturation::kLower) y = lower_;
     } else if (limited_) {
@@ -702,16 +704,16 @@ class Pid : public Block {
     std::span<const double> x = ctx.state();
     std::span<double> xdot = ctx.derivatives();
     const double ie = i_ * e;
-    bool stop;
-    if (use_modes_) {
-      stop = stopped_;
-    } else if (limited_) {
-      const double v = Unclamped(ctx);
-      stop = (v >= upper_ && ie > 0) || (v <= lower_ && ie < 0);
+    // Never a function of the state's value, only of the modes (see Integrator): located, the
+    // integrator is stopped until the release is located; else it follows I e as soon as that
+    // turns inwards.
+    if (!stopped_) {
+      xdot[0] = ie;
+    } else if (locate_) {
+      xdot[0] = 0;
     } else {
-      stop = false;
+      xdot[0] = saturation_ == Saturation::kUpper ? std::min(ie, 0.0) : std::max(ie, 0.0);
     }
-    xdot[0] = stop ? 0 : ie;
     xdot[1] = n_ * (d_ * e - x[1]);
   }
 
@@ -727,7 +729,7 @@ class Pid : public Block {
   // the solver restarts is not reported, so the mode must already be the one that follows).
   // A saturated output with I e zero stops the integrator, so a wind-up cannot start unseen.
   bool UpdateModes(Context& ctx) override {
-    if (!use_modes_) return false;
+    if (!limited_) return false;
     const double v = Unclamped(ctx);
     const double ie = i_ * ctx.input_scalar(0);
     Saturation s = Saturation::kNone;
@@ -744,7 +746,7 @@ class Pid : public Block {
   }
 
   void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
-    if (!use_modes_) return;
+    if (!locate_) return;
     switch (saturation_) {
       case Saturation::kNone:
         if (directions[0] > 0) saturation_ = Saturation::kUpper;
@@ -786,7 +788,7 @@ class Pid : public Block {
 
   double p_, i_, d_, n_, initial_, upper_, lower_;
   bool limited_ = false;
-  bool use_modes_ = false;
+  bool locate_ = false;
   Saturation saturation_ = Saturation::kNone;
   bool stopped_ = false;
 };
