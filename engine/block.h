@@ -15,6 +15,11 @@
 //   CompleteMajorStep  after every accepted step and event (history for delays)
 //   NextTimeEvent    the next instant the solver must land on exactly
 //
+// At a located zero crossing the engine calls HandleZeroCrossing first, then a major output
+// pass (UpdateModes, CalcOutputs in order); UpdateModes must therefore keep a mode that the
+// crossing direction chose while the input sits exactly on its threshold. Setup() reads the
+// resolved widths from inputs()[i].width and outputs()[j].width, which the compiler has fixed.
+//
 // Modes are frozen while the solver integrates: outputs and derivatives computed between major
 // steps use the mode of the last major step, so the right-hand side stays smooth and a
 // discontinuity happens only at a located event, where the engine re-initialises the solver.

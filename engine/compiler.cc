@@ -16,7 +16,8 @@ std::vector<std::string> CompiledDiagram::StateNames() const {
     for (int k = 0; k < block.num_states(); ++k) {
       std::string local = k < static_cast<int>(block.state_names().size())
                               ? block.state_names()[k]
-                              : (block.num_states() == 1 ? "x" : "x" + std::to_string(k + 1));
+                              : (block.num_states() == 1 ? std::string("x")
+                                                         : std::string("x").append(std::to_string(k + 1)));
       names.push_back(flat.blocks[b].name + "." + local);
     }
   }

@@ -77,6 +77,9 @@ void Evaluator::CalcOutputs() {
 }
 
 bool Evaluator::CalcOutputsMajor() {
+  // First every output at this point, so that a mode reading a non-feedthrough input (one fed
+  // by a block later in the order) sees its value here, not at the solver's last trial point.
+  CalcOutputs();
   run_.major = true;
   bool changed = false;
   for (const ScheduleItem& item : cd_.schedule) {

@@ -267,7 +267,7 @@ CompiledExpression::CompiledExpression(const std::string& expr, const Workspace&
     if (v == nullptr) {
       std::string known;
       for (const std::string& n : variables) known += (known.empty() ? "" : ", ") + n;
-      for (const std::string& n : ws.names()) known += ", " + n;
+      for (const std::string& n : ws.names()) known += (known.empty() ? "" : ", ") + n;
       throw ParamError(param, "undefined name '" + name + "' in '" + expr + "' (known: " +
                                   known + ")");
     }
@@ -278,6 +278,7 @@ CompiledExpression::CompiledExpression(const std::string& expr, const Workspace&
   }
   try {
     parser_->SetExpr(expr);
+    parser_->Eval();  // parse now, so that the first evaluation in a run does not allocate
   } catch (const mu::Parser::exception_type& e) {
     throw ParamError(param, "cannot parse '" + expr + "': " + e.GetMsg());
   }
@@ -288,7 +289,9 @@ CompiledExpression::CompiledExpression(CompiledExpression&&) noexcept = default;
 CompiledExpression& CompiledExpression::operator=(CompiledExpression&&) noexcept = default;
 
 void CompiledExpression::Bind(const std::string& name, double* storage) {
-  if (Uses(name)) parser_->DefineVar(name, storage);
+  if (!Uses(name)) return;
+  parser_->DefineVar(name, storage);
+  parser_->Eval();  // re-parse with the new binding now rather than in the hot path
 }
 
 bool CompiledExpression::Uses(const std::string& name) const {

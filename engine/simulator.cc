@@ -154,7 +154,9 @@ class Simulator::Impl {
       ev_.CalcOutputs();  // outputs after the update, for what follows
     }
     ev_.CompleteMajorStep();
-    if (t > s_.start_time) ++stats_.events;
+    // The start and the stop time are not events the diagram asked for.
+    if (t > s_.start_time && (any_hit || t < s_.stop_time - TimeTolerance(s_.stop_time)))
+      ++stats_.events;
     CheckStop(t);
   }
 
@@ -254,6 +256,12 @@ class Simulator::Impl {
   void RunVariableStep(double t) {
     SimulationSettings solver_settings = s_;
     if (max_step_ < kInfinity) solver_settings.max_step = max_step_;  // delays cap the step
+    // The dummy state of a stateless diagram has no local error, so CVODE's steps would grow
+    // without bound and could step over a pair of crossings between two root checks: there,
+    // the output interval bounds the step.
+    if (cd_.num_states == 0 && nz_ > 0 &&
+        (solver_settings.max_step <= 0 || solver_settings.max_step > s_.output_interval))
+      solver_settings.max_step = s_.output_interval;
     CvodeIntegrator cvode(
         n_, nz_, solver_settings,
         [this](double tt, const double* x, double* xdot) {

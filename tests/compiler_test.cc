@@ -172,10 +172,18 @@ connections:
 )");
   const auto& blocks = cd->flat.blocks;
   for (const FlatBlock& fb : blocks) {
-    if (fb.name == "k") EXPECT_EQ(fb.block->outputs()[0].width, 3);
-    if (fb.name == "m") EXPECT_EQ(fb.block->outputs()[0].width, 2);
-    if (fb.name == "mux") EXPECT_EQ(fb.block->outputs()[0].width, 3);
-    if (fb.name == "scope") EXPECT_EQ(fb.block->inputs()[0].width, 3);
+    if (fb.name == "k") {
+      EXPECT_EQ(fb.block->outputs()[0].width, 3);
+    }
+    if (fb.name == "m") {
+      EXPECT_EQ(fb.block->outputs()[0].width, 2);
+    }
+    if (fb.name == "mux") {
+      EXPECT_EQ(fb.block->outputs()[0].width, 3);
+    }
+    if (fb.name == "scope") {
+      EXPECT_EQ(fb.block->inputs()[0].width, 3);
+    }
   }
 }
 

@@ -235,9 +235,9 @@ connections:
 // and the Sign block of blocks/math.cc does exactly the same (sg stays 1):
 //   blocks: {s: {type: Sine}, sg: {type: Sign}, scope: {type: Scope, inputs: [sg]}}
 //   connections: [s -> sg, sg -> scope.sg]          # stop_time 7: sg is 1 at t = 3.5
-// With any continuous state in the diagram both switch at the located crossings. Disabled so
-// the suite stays green; enable it once the engine handles ZC in state-free diagrams.
-TEST(SlidingModeTest, DISABLED_EngineBugModesFrozenWithoutStates) {
+// With any continuous state in the diagram both switch at the located crossings. Fixed in the
+// engine: a stateless diagram's dummy state now has its step bounded by the output interval.
+TEST(SlidingModeTest, ModesSwitchInADiagramWithoutStates) {
   RunResult r = RunYaml(R"(wiresim: 1
 simulation: {stop_time: 7, output_interval: 0.5}
 blocks:

@@ -43,10 +43,11 @@ void PrintMarkdown(const BlockTypeInfo& info, std::ostream& out) {
     if (list.empty()) return;
     out << "| " << title << " | width |" << (inputs ? " direct feedthrough |" : "")
         << " meaning |\n|---|---|" << (inputs ? "---|" : "") << "---|\n";
-    for (const PortDoc& p : list)
-      out << "| `" << p.name << "` | " << Escape(p.width) << " |"
-          << (inputs ? " " + Escape(p.feedthrough) + " |" : "") << " " << Escape(p.description)
-          << " |\n";
+    for (const PortDoc& p : list) {
+      out << "| `" << p.name << "` | " << Escape(p.width) << " |";
+      if (inputs) out << " " << Escape(p.feedthrough) << " |";
+      out << " " << Escape(p.description) << " |\n";
+    }
     out << "\n";
   };
   ports("input", info.inputs, true);
