@@ -375,7 +375,9 @@ void ResolveSampleTimes(CompiledDiagram& cd, const std::vector<std::vector<int>>
     CompiledBlock& info = cd.info[b];
     const Block& block = *d.blocks[b].block;
     if (block.sample_time().kind != SampleTime::Kind::kInherited) return;
-    if (block.num_states() > 0 || in_loop) {
+    // A top-level Inport is the diagram's input from outside (linearization): never constant.
+    const bool root_input = d.blocks[b].role == StructuralRole::kInport && d.blocks[b].depth == 0;
+    if (block.num_states() > 0 || in_loop || root_input) {
       info.resolved = SampleTime::Continuous();
       return;
     }

@@ -22,7 +22,11 @@ int Check(const std::string& diagram, const std::vector<std::string>& sets);
 int Graph(const std::string& diagram, const std::vector<std::string>& sets);
 int Blocks(const std::string& type, bool markdown);
 int Linearize(const std::string& diagram, const std::vector<std::string>& sets, bool tf);
-int Lqr(const std::vector<std::string>& args);
+struct LqrArgs {
+  std::vector<double> q;  // diagonal of Q: x, xdot, theta, thetadot, integral of x
+  std::optional<double> r;
+};
+int Lqr(const LqrArgs& args);
 
 // Prints a DiagramError as FILE:LINE:COL: error: MESSAGE and returns 2.
 int ReportDiagramError(const std::exception& e);

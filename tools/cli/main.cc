@@ -57,12 +57,12 @@ int main(int argc, char** argv) {
   linearize->add_option("--set", sets, "NAME=VALUE or BLOCK.PARAM=VALUE");
   linearize->add_flag("--tf", tf, "also print each output/input transfer function");
 
-  std::vector<std::string> lqr_args;
+  LqrArgs lqr_args;
   CLI::App* lqr = app.add_subcommand(
       "lqr", "design the TWBMR PID-LQR gains (prints YAML); see docs/reproduction.md");
-  lqr->add_option("--q", lqr_args, "diagonal of Q, five numbers (x, xdot, theta, thetadot, int x)")
+  lqr->add_option("--q", lqr_args.q, "diagonal of Q: x, xdot, theta, thetadot, integral of x")
       ->expected(5);
-  lqr->allow_extras();
+  lqr->add_option("--r", lqr_args.r, "weight on Va^2");
 
   try {
     app.parse(argc, argv);
@@ -80,10 +80,6 @@ int main(int argc, char** argv) {
   if (graph->parsed()) return Graph(diagram, sets);
   if (blocks->parsed()) return Blocks(type, markdown);
   if (linearize->parsed()) return Linearize(diagram, sets, tf);
-  if (lqr->parsed()) {
-    std::vector<std::string> all = lqr_args;
-    for (const std::string& extra : lqr->remaining()) all.push_back(extra);
-    return Lqr(all);
-  }
+  if (lqr->parsed()) return Lqr(lqr_args);
   return 2;
 }
