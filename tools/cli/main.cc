@@ -8,7 +8,7 @@
 namespace {
 
 constexpr const char* kFooter = R"(Examples:
-  wiresim run diagrams/fig5_nominal_pid_lqr.yaml -o out
+  wiresim run diagrams/fig5_nominal.yaml -o out
   wiresim run model.yaml --set Kp=3 --set 'den=[1, 3]' --stop-time 20
   wiresim check model.yaml      wiresim blocks PID      wiresim graph model.yaml | dot -Tpng
 
