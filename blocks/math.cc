@@ -42,9 +42,12 @@ std::vector<std::string> NumberedNames(const std::string& prefix, int n) {
   return names;
 }
 
+// A count of ports. Bounded like Scope's inputs: `inputs: 1e9` made a billion port names and
+// aborted on bad_alloc after 10 GB.
 int PositiveCount(const BlockParams& params, const std::string& name) {
   int n = params.Integer(name);
-  if (n < 1) throw ParamError(name, "must be a positive whole number, got " + std::to_string(n));
+  if (n < 1 || n > 10000)
+    throw ParamError(name, "must be a whole number from 1 to 10000, got " + std::to_string(n));
   return n;
 }
 
@@ -608,7 +611,9 @@ class Mux : public Block {
   }
 
   void PropagateWidths(WidthContext& ctx) override {
-    int known = 0, unknown = -1, num_unknown = 0;
+    // 64 bits: thirty inputs of width 1e8 overflowed an int (undefined behaviour).
+    long long known = 0;
+    int unknown = -1, num_unknown = 0;
     for (int i = 0; i < ctx.num_inputs(); ++i) {
       int w = ctx.input_width(i);
       if (w == kInheritedWidth) {
@@ -618,8 +623,11 @@ class Mux : public Block {
         known += w;
       }
     }
+    if (known > 100000000)
+      throw WidthError("the inputs have " + std::to_string(known) +
+                       " elements together (widths go from 1 to 1e8)");
     if (num_unknown == 0) {
-      ctx.SetOutputWidth(0, known);
+      ctx.SetOutputWidth(0, static_cast<int>(known));
       return;
     }
     // One input fed from a loop: it takes what the output leaves.
@@ -628,7 +636,7 @@ class Mux : public Block {
       if (out - known < 1)
         throw WidthError("output has width " + std::to_string(out) + " but the other inputs " +
                          "already have " + std::to_string(known) + " elements");
-      ctx.SetInputWidth(unknown, out - known);
+      ctx.SetInputWidth(unknown, static_cast<int>(out - known));
     }
   }
 

@@ -244,8 +244,9 @@ class UniformNoise : public Block {
       throw ParamError("seed", "must be a non-negative whole number, got " + FormatDouble(seed));
     seed_ = static_cast<std::uint64_t>(seed);
     int width = params.Integer("width");
-    if (width < 1)
-      throw ParamError("width", "must be a positive whole number, got " + std::to_string(width));
+    // At most 1e8, as for every port: 1e9 allocated 8 GB here before the width check.
+    if (width < 1 || width > 100000000)
+      throw ParamError("width", "must be a whole number from 1 to 1e8, got " + std::to_string(width));
     held_.assign(static_cast<size_t>(width), 0.0);
     DeclareOutput("out", width);
     DeclareSampleTime(SampleTime::Discrete(params.Scalar("sample_time"), 0, "sample_time"));

@@ -11,19 +11,22 @@ namespace wiresim {
 
 SampleTime SampleTime::Discrete(double period_sec, double offset_sec, const std::string& param) {
   if (!std::isfinite(period_sec) || period_sec <= 0)
-    throw ParamError(param, "a sample time must be finite and positive, got " +
-                                FormatDouble(period_sec));
+    throw ParamError(param,
+                     "a sample time must be finite and positive, got " + FormatDouble(period_sec));
   if (!std::isfinite(offset_sec) || offset_sec < 0 || offset_sec >= period_sec)
-    throw ParamError(param, "a sample time offset must be in [0, period), got " +
-                                FormatDouble(offset_sec));
+    throw ParamError(
+        param, "a sample time offset must be in [0, period), got " + FormatDouble(offset_sec));
   return {Kind::kDiscrete, period_sec, offset_sec};
 }
 
 std::string SampleTime::ToString() const {
   switch (kind) {
-    case Kind::kContinuous: return "continuous";
-    case Kind::kInherited: return "inherited";
-    case Kind::kConstant: return "constant";
+    case Kind::kContinuous:
+      return "continuous";
+    case Kind::kInherited:
+      return "inherited";
+    case Kind::kConstant:
+      return "constant";
     case Kind::kDiscrete:
       return "discrete " + FormatDouble(period_sec) + " s" +
              (offset_sec != 0 ? " offset " + FormatDouble(offset_sec) + " s" : "");
@@ -33,9 +36,7 @@ std::string SampleTime::ToString() const {
 
 double Context::time() const { return run_->time; }
 bool Context::is_major_step() const { return run_->major; }
-bool Context::is_sample_hit() const {
-  return rate_index_ >= 0 && run_->rate_hit[rate_index_] != 0;
-}
+bool Context::is_sample_hit() const { return rate_index_ >= 0 && run_->rate_hit[rate_index_] != 0; }
 
 std::span<const double> Context::state() const {
   return {run_->x + state_offset_, static_cast<size_t>(num_states_)};

@@ -85,9 +85,13 @@ class Context {
   // True during the output pass of this block's own sample hit (discrete blocks only).
   bool is_sample_hit() const;
 
-  std::span<const double> input(int i) const { return {inputs_[i], static_cast<size_t>(in_widths_[i])}; }
+  std::span<const double> input(int i) const {
+    return {inputs_[i], static_cast<size_t>(in_widths_[i])};
+  }
   double input_scalar(int i) const { return inputs_[i][0]; }
-  std::span<double> output(int j) const { return {outputs_[j], static_cast<size_t>(out_widths_[j])}; }
+  std::span<double> output(int j) const {
+    return {outputs_[j], static_cast<size_t>(out_widths_[j])};
+  }
 
   // This block's continuous states.
   std::span<const double> state() const;

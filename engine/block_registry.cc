@@ -70,7 +70,11 @@ std::string BlockRegistry::Nearest(const std::string& name) const {
 }
 
 ParamSpec ZeroCrossingParam() {
-  return {"zero_crossing", ParamKind::kBool, "true", false, "",
+  return {"zero_crossing",
+          ParamKind::kBool,
+          "true",
+          false,
+          "",
           "locate discontinuities as solver events (false: evaluate directly, no mode, no event)",
           false};
 }

@@ -61,6 +61,6 @@ ParamSpec ZeroCrossingParam();
 
 #define WIRESIM_CONCAT_INNER(a, b) a##b
 #define WIRESIM_CONCAT(a, b) WIRESIM_CONCAT_INNER(a, b)
-#define WIRESIM_REGISTER_BLOCK(info_function)                                     \
+#define WIRESIM_REGISTER_BLOCK(info_function)                                        \
   static const bool WIRESIM_CONCAT(wiresim_registered_, __LINE__) [[maybe_unused]] = \
       ::wiresim::BlockRegistry::Global().Register(info_function())

@@ -26,7 +26,7 @@ struct FlatBlock {
   SourceLoc loc;
   std::unique_ptr<Block> block;
   StructuralRole role = StructuralRole::kNone;
-  int depth = 0;  // 0: the top-level diagram
+  int depth = 0;         // 0: the top-level diagram
   SourceLoc parent_loc;  // the Subsystem block that instantiated this block's file
 };
 

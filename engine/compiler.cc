@@ -2,6 +2,7 @@
 #include "engine/compiler.h"
 
 #include <algorithm>
+#include <deque>
 #include <functional>
 #include <map>
 #include <queue>
@@ -14,10 +15,11 @@ std::vector<std::string> CompiledDiagram::StateNames() const {
   for (size_t b = 0; b < flat.blocks.size(); ++b) {
     const Block& block = *flat.blocks[b].block;
     for (int k = 0; k < block.num_states(); ++k) {
-      std::string local = k < static_cast<int>(block.state_names().size())
-                              ? block.state_names()[k]
-                              : (block.num_states() == 1 ? std::string("x")
-                                                         : std::string("x").append(std::to_string(k + 1)));
+      std::string local =
+          k < static_cast<int>(block.state_names().size())
+              ? block.state_names()[k]
+              : (block.num_states() == 1 ? std::string("x")
+                                         : std::string("x").append(std::to_string(k + 1)));
       names.push_back(flat.blocks[b].name + "." + local);
     }
   }
@@ -36,18 +38,18 @@ std::string PortName(const FlatDiagram& d, int block, int port, bool output) {
 // Per block and input: the edge that feeds it, or -1.
 std::vector<std::vector<int>> FeedingEdges(const FlatDiagram& d) {
   std::vector<std::vector<int>> feed(d.blocks.size());
-  for (size_t b = 0; b < d.blocks.size(); ++b) feed[b].assign(d.blocks[b].block->inputs().size(), -1);
+  for (size_t b = 0; b < d.blocks.size(); ++b)
+    feed[b].assign(d.blocks[b].block->inputs().size(), -1);
   for (size_t e = 0; e < d.edges.size(); ++e) {
     const FlatEdge& edge = d.edges[e];
     int& slot = feed[edge.dst_block][edge.dst_port];
     if (slot >= 0) {
       const FlatEdge& first = d.edges[slot];
-      throw DiagramError(edge.loc, "input '" + PortName(d, edge.dst_block, edge.dst_port, false) +
-                                       "' is fed twice: by '" +
-                                       PortName(d, edge.src_block, edge.src_port, true) +
-                                       "' here and by '" +
-                                       PortName(d, first.src_block, first.src_port, true) +
-                                       "' at line " + std::to_string(first.loc.line));
+      throw DiagramError(
+          edge.loc, "input '" + PortName(d, edge.dst_block, edge.dst_port, false) +
+                        "' is fed twice: by '" + PortName(d, edge.src_block, edge.src_port, true) +
+                        "' here and by '" + PortName(d, first.src_block, first.src_port, true) +
+                        "' at line " + std::to_string(first.loc.line));
     }
     slot = static_cast<int>(e);
   }
@@ -68,8 +70,9 @@ void CheckUnconnected(FlatDiagram& d, const std::vector<std::vector<int>>& feed)
       if (feed[b][i] >= 0 || inputs[i].has_default) continue;
       if (fb.role == StructuralRole::kInport) {
         throw DiagramError(fb.parent_loc.known() ? fb.parent_loc : fb.loc,
-                           "input '" + fb.name + "' of a subsystem is not connected (give its "
-                           "Inport a 'default' to allow that)");
+                           "input '" + fb.name +
+                               "' of a subsystem is not connected (give its "
+                               "Inport a 'default' to allow that)");
       }
       throw DiagramError(fb.loc, "input '" + fb.name + "." + inputs[i].name + "' of block '" +
                                      fb.name + "' (" + fb.type + ") is not connected");
@@ -86,16 +89,27 @@ void PropagateWidths(FlatDiagram& d, const std::vector<std::vector<int>>& feed) 
     for (const InputPort& p : d.blocks[b].block->inputs()) in_w[b].push_back(p.width);
     for (const OutputPort& p : d.blocks[b].block->outputs()) out_w[b].push_back(p.width);
   }
+  // One wire: a width known at one end goes to the other. Returns the block whose width it
+  // set, or -1.
+  auto sync_edge = [&](const FlatEdge& e) {
+    int& a = out_w[e.src_block][e.src_port];
+    int& w = in_w[e.dst_block][e.dst_port];
+    if (a != kInheritedWidth && w == kInheritedWidth) {
+      w = a;
+      return e.dst_block;
+    }
+    if (w != kInheritedWidth && a == kInheritedWidth) {
+      a = w;
+      return e.src_block;
+    }
+    return -1;
+  };
   auto edge_pass = [&]() {
     bool changed = false;
     for (const FlatEdge& e : d.edges) {
       int& a = out_w[e.src_block][e.src_port];
       int& w = in_w[e.dst_block][e.dst_port];
-      if (a != kInheritedWidth && w == kInheritedWidth) {
-        w = a;
-        changed = true;
-      } else if (w != kInheritedWidth && a == kInheritedWidth) {
-        a = w;
+      if (sync_edge(e) >= 0) {
         changed = true;
       } else if (a != w) {
         throw DiagramError(e.loc, "width mismatch: '" + PortName(d, e.src_block, e.src_port, true) +
@@ -130,16 +144,54 @@ void PropagateWidths(FlatDiagram& d, const std::vector<std::vector<int>>& feed) 
   };
   auto all_known = [&]() {
     for (size_t b = 0; b < n; ++b) {
-      for (int w : in_w[b]) if (w == kInheritedWidth) return false;
-      for (int w : out_w[b]) if (w == kInheritedWidth) return false;
+      for (int w : in_w[b])
+        if (w == kInheritedWidth) return false;
+      for (int w : out_w[b])
+        if (w == kInheritedWidth) return false;
     }
     return true;
   };
-  // Strict passes until nothing moves, then one bolder pass, then strict again.
+  // Strict propagation to a fixed point with a worklist: a block is revisited only when a wire
+  // changed one of its widths. (Whole passes until nothing moved took one pass per block of a
+  // chain whose wires are listed backwards: minutes for 100,000 blocks, and a wrong "cannot
+  // resolve" past the pass limit.)
+  std::vector<std::vector<int>> edges_of(n);
+  for (size_t k = 0; k < d.edges.size(); ++k) {
+    edges_of[d.edges[k].src_block].push_back(static_cast<int>(k));
+    edges_of[d.edges[k].dst_block].push_back(static_cast<int>(k));
+  }
+  auto settle = [&]() {
+    std::deque<int> work;
+    std::vector<char> queued(n, 1);
+    for (size_t b = 0; b < n; ++b) work.push_back(static_cast<int>(b));
+    while (!work.empty()) {
+      int b = work.front();
+      work.pop_front();
+      queued[b] = 0;
+      WidthContext ctx(&in_w[b], &out_w[b], WidthContext::Stage::kStrict);
+      try {
+        d.blocks[b].block->PropagateWidths(ctx);
+      } catch (const WidthError& e) {
+        throw DiagramError(d.blocks[b].loc, "block '" + d.blocks[b].name + "' (" +
+                                                d.blocks[b].type + "): " + e.what());
+      }
+      for (int k : edges_of[b]) {
+        const FlatEdge& e = d.edges[k];
+        int other = sync_edge(e);
+        if (other < 0) {
+          if (out_w[e.src_block][e.src_port] != in_w[e.dst_block][e.dst_port]) edge_pass();
+          continue;  // edge_pass reports the mismatch
+        }
+        if (!queued[other]) {
+          queued[other] = 1;
+          work.push_back(other);
+        }
+      }
+    }
+  };
+  // Strict propagation until nothing moves, then one bolder pass, then strict again.
   for (int guard = 0; guard < 100000; ++guard) {
-    bool changed = edge_pass();
-    changed = block_pass(WidthContext::Stage::kStrict) || changed;
-    if (changed) continue;
+    settle();
     if (all_known()) break;
     if (block_pass(WidthContext::Stage::kPartial) || edge_pass()) continue;
     if (block_pass(WidthContext::Stage::kDefault) || edge_pass()) continue;
@@ -159,8 +211,8 @@ void PropagateWidths(FlatDiagram& d, const std::vector<std::vector<int>>& feed) 
     }
     for (size_t i = 0; i < in_w[b].size(); ++i) {
       if (in_w[b][i] != kInheritedWidth) continue;
-      throw DiagramError(d.blocks[b].loc, "cannot resolve the width of '" +
-                                              PortName(d, b, i, false) + "'");
+      throw DiagramError(d.blocks[b].loc,
+                         "cannot resolve the width of '" + PortName(d, b, i, false) + "'");
     }
   }
   for (size_t b = 0; b < n; ++b) {
@@ -233,12 +285,17 @@ std::string DescribeCycle(const FlatDiagram& d, const std::vector<int>& comp, in
   std::vector<int> path{start};
   std::vector<int> via_edge;
   std::set<int> seen{start};
+  // Each block's outgoing edges, in file order: scanning every edge at every step of the walk
+  // was quadratic (hours for a loop through 100,000 blocks).
+  std::vector<std::vector<int>> out_edges(d.blocks.size());
+  for (size_t e = 0; e < d.edges.size(); ++e)
+    out_edges[d.edges[e].src_block].push_back(static_cast<int>(e));
   int v = start;
   for (int guard = 0; guard < static_cast<int>(d.blocks.size()) + 1; ++guard) {
     int next_edge = -1;
-    for (size_t e = 0; e < d.edges.size(); ++e) {
+    for (int e : out_edges[v]) {
       const FlatEdge& edge = d.edges[e];
-      if (edge.src_block != v || comp[edge.dst_block] != c) continue;
+      if (comp[edge.dst_block] != c) continue;
       if (!d.blocks[edge.dst_block].block->inputs()[edge.dst_port].direct_feedthrough) continue;
       if (edge.dst_block == start || !seen.count(edge.dst_block)) {
         next_edge = static_cast<int>(e);
@@ -342,12 +399,25 @@ void Schedule(CompiledDiagram& cd, const std::vector<std::vector<int>>& feed) {
       if (cd.settings().algebraic_loops == LoopPolicy::kError) {
         throw DiagramError(d.blocks[m[0]].loc,
                            "algebraic loop through " + std::to_string(m.size()) + " block" +
-                               (m.size() > 1 ? "s" : "") + ": " +
-                               DescribeCycle(d, comp, c, m[0]) +
+                               (m.size() > 1 ? "s" : "") + ": " + DescribeCycle(d, comp, c, m[0]) +
                                " (every block on it has direct feedthrough; set "
                                "'algebraic_loops: solve' or put a block with state on the loop)");
       }
+      // PlanLoop is quadratic in the loop's blocks, and the loop's Newton solve keeps a dense
+      // Jacobian of its unknowns: bound both, rather than run for hours or out of memory.
+      constexpr size_t kMaxLoopBlocks = 10000;
+      constexpr int kMaxLoopUnknowns = 1000;
+      if (m.size() > kMaxLoopBlocks)
+        throw DiagramError(d.blocks[m[0]].loc,
+                           "algebraic loop through " + std::to_string(m.size()) +
+                               " blocks (at most " + std::to_string(kMaxLoopBlocks) +
+                               " are solved; put a block with state on the loop)");
       cd.loops.push_back(PlanLoop(cd, m, feed));
+      if (cd.loops.back().size > kMaxLoopUnknowns)
+        throw DiagramError(d.blocks[m[0]].loc,
+                           "algebraic loop with " + std::to_string(cd.loops.back().size) +
+                               " unknowns (at most " + std::to_string(kMaxLoopUnknowns) +
+                               " are solved; put a block with state on the loop)");
       cd.schedule.push_back({-1, static_cast<int>(cd.loops.size()) - 1});
     }
     for (int s : succ[c])
@@ -359,12 +429,13 @@ void Schedule(CompiledDiagram& cd, const std::vector<std::vector<int>>& feed) {
 
 void ResolveSampleTimes(CompiledDiagram& cd, const std::vector<std::vector<int>>& feed) {
   const FlatDiagram& d = cd.flat;
+  // By (period, offset): a linear scan of the rates was quadratic in distinct rates.
+  std::map<std::pair<double, double>, int> rate_index;
   auto rate_of = [&](const SampleTime& st) {
-    for (size_t r = 0; r < cd.rates.size(); ++r)
-      if (cd.rates[r].period_sec == st.period_sec && cd.rates[r].offset_sec == st.offset_sec)
-        return static_cast<int>(r);
-    cd.rates.push_back(st);
-    return static_cast<int>(cd.rates.size()) - 1;
+    auto [it, is_new] = rate_index.emplace(std::make_pair(st.period_sec, st.offset_sec),
+                                           static_cast<int>(cd.rates.size()));
+    if (is_new) cd.rates.push_back(st);
+    return it->second;
   };
   for (size_t b = 0; b < d.blocks.size(); ++b) {
     const SampleTime& st = d.blocks[b].block->sample_time();
@@ -439,6 +510,15 @@ std::unique_ptr<CompiledDiagram> CompileFlat(FlatDiagram flat) {
     CompiledBlock& info = cd->info[b];
     info.state_offset = cd->num_states;
     info.zc_offset = cd->num_zero_crossings;
+    // Each width is at most 1e8, but their sums are ints too, and allocated whole: bound the
+    // totals (a diagram of ten 1e8-wide Inports overflowed nothing yet asked for 8 GB).
+    constexpr long kMaxTotal = 100000000;
+    long signals = cd->signal_buffer_size;
+    for (const OutputPort& p : block.outputs()) signals += p.width;
+    if (signals > kMaxTotal || static_cast<long>(cd->num_states) + block.num_states() > kMaxTotal / 10)
+      throw DiagramError(d.blocks[b].loc,
+                         "block '" + d.blocks[b].name + "': the diagram's signals would have " +
+                             "more than 1e8 elements, or its states more than 1e7");
     cd->num_states += block.num_states();
     cd->num_zero_crossings += block.num_zero_crossings();
     for (const OutputPort& p : block.outputs()) {
@@ -459,7 +539,8 @@ std::unique_ptr<CompiledDiagram> CompileFlat(FlatDiagram flat) {
       int e = feed[b][i];
       info.input_widths.push_back(inputs[i].width);
       if (e >= 0) {
-        info.input_signals.push_back(cd->info[d.edges[e].src_block].output_signals[d.edges[e].src_port]);
+        info.input_signals.push_back(
+            cd->info[d.edges[e].src_block].output_signals[d.edges[e].src_port]);
         info.default_offsets.push_back(-1);
       } else {
         info.input_signals.push_back(-1);

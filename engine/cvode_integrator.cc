@@ -8,14 +8,23 @@ namespace wiresim {
 namespace {
 void Check(int flag, const char* what) {
   if (flag < 0)
-    throw std::runtime_error(std::string("CVODE: ") + what + " failed: " +
-                             CvodeIntegrator::FlagName(flag));
+    throw std::runtime_error(std::string("CVODE: ") + what +
+                             " failed: " + CvodeIntegrator::FlagName(flag));
 }
 }  // namespace
 
 CvodeIntegrator::CvodeIntegrator(int num_states, int num_roots, const SimulationSettings& s,
                                  RhsFunction f, RootFunction g)
     : n_(num_states), nroots_(num_roots), f_(std::move(f)), g_(std::move(g)) {
+  // The Newton iteration's dense n x n matrix: 100,000 states asked for 80 GB, and SUNDIALS
+  // crashed when the allocation failed. Beyond 5,000 states (200 MB), use a fixed-step solver.
+  constexpr int kMaxDenseStates = 5000;
+  if (n_ > kMaxDenseStates)
+    throw std::runtime_error(std::to_string(n_) + " states are too many for bdf and adams (at "
+                             "most " + std::to_string(kMaxDenseStates) +
+                             ": their dense Jacobian would need " +
+                             std::to_string(static_cast<long>(8.0 * n_ * n_ / 1e6)) +
+                             " MB); choose solver rk4 or euler");
   if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
   y_ = N_VNew_Serial(n_, ctx_);
   tmp_ = N_VNew_Serial(n_, ctx_);
@@ -75,7 +84,9 @@ void CvodeIntegrator::Interpolate(double t, double* out) {
   for (int i = 0; i < n_; ++i) out[i] = v[i];
 }
 
-void CvodeIntegrator::RootDirections(int* dirs) { Check(CVodeGetRootInfo(mem_, dirs), "CVodeGetRootInfo"); }
+void CvodeIntegrator::RootDirections(int* dirs) {
+  Check(CVodeGetRootInfo(mem_, dirs), "CVodeGetRootInfo");
+}
 
 std::string CvodeIntegrator::FlagName(int flag) {
   char* name = CVodeGetReturnFlagName(flag);

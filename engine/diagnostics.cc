@@ -9,7 +9,8 @@ std::string SourceLoc::ToString() const {
 }
 
 DiagramError::DiagramError(SourceLoc loc, std::string message)
-    : std::runtime_error(loc.known() ? loc.ToString() + ": error: " + message : "error: " + message),
+    : std::runtime_error(loc.known() ? loc.ToString() + ": error: " + message
+                                     : "error: " + message),
       loc_(std::move(loc)),
       message_(std::move(message)) {}
 

@@ -33,8 +33,8 @@ void CheckKeys(const YNode& map, const std::vector<std::string>& known, const st
     if (!ok) {
       std::string list;
       for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw DiagramError(key.loc(), "unknown key '" + key.scalar() + "' in " + where +
-                                        " (known: " + list + ")");
+      throw DiagramError(
+          key.loc(), "unknown key '" + key.scalar() + "' in " + where + " (known: " + list + ")");
     }
   }
 }
@@ -46,8 +46,8 @@ DiagramFile Build(YNode root, const std::string& path) {
   const YNode& r = file.root;
   if (r.is_null()) throw DiagramError({path, 1, 1}, "empty diagram file (expected 'wiresim: 1')");
   RequireMapping(r, "a diagram file");
-  CheckKeys(r, {"wiresim", "name", "description", "parameters", "simulation", "blocks",
-                "connections"},
+  CheckKeys(r,
+            {"wiresim", "name", "description", "parameters", "simulation", "blocks", "connections"},
             "the diagram");
 
   const YNode* version = r.Find("wiresim");
@@ -65,8 +65,9 @@ DiagramFile Build(YNode root, const std::string& path) {
     RequireMapping(*p, "'parameters'");
     for (const YNode& key : p->keys()) {
       if (!IsValidName(key.scalar()))
-        throw DiagramError(key.loc(), "'" + key.scalar() +
-                                          "' is not a valid parameter name ([A-Za-z_][A-Za-z0-9_]*)");
+        throw DiagramError(
+            key.loc(),
+            "'" + key.scalar() + "' is not a valid parameter name ([A-Za-z_][A-Za-z0-9_]*)");
     }
     file.parameters = p;
   }
@@ -82,12 +83,13 @@ DiagramFile Build(YNode root, const std::string& path) {
     const YNode& key = blocks->keys()[i];
     const YNode& entry = blocks->items()[i];
     if (!IsValidName(key.scalar()))
-      throw DiagramError(key.loc(), "'" + key.scalar() +
-                                        "' is not a valid block name ([A-Za-z_][A-Za-z0-9_]*)");
+      throw DiagramError(
+          key.loc(), "'" + key.scalar() + "' is not a valid block name ([A-Za-z_][A-Za-z0-9_]*)");
     if (!entry.is_mapping())
       throw DiagramError(entry.loc(), "block '" + key.scalar() +
                                           "' must be a mapping with a 'type', such as "
-                                          "{type: Gain, gain: 2}, not " + entry.KindName());
+                                          "{type: Gain, gain: 2}, not " +
+                                          entry.KindName());
     const YNode* type = entry.Find("type");
     if (type == nullptr)
       throw DiagramError(entry.loc(), "block '" + key.scalar() + "' has no 'type'");
@@ -97,12 +99,16 @@ DiagramFile Build(YNode root, const std::string& path) {
 
   if (const YNode* c = r.Find("connections"); c != nullptr && !c->is_null()) {
     if (!c->is_sequence())
-      throw DiagramError(c->loc(), "'connections' must be a list of strings such as "
-                                   "\"a -> b.in1\", not " + c->KindName());
+      throw DiagramError(c->loc(),
+                         "'connections' must be a list of strings such as "
+                         "\"a -> b.in1\", not " +
+                             c->KindName());
     for (const YNode& item : c->items()) {
       if (!item.is_scalar())
-        throw DiagramError(item.loc(), "a connection must be a string such as \"a -> b.in1\", "
-                                       "not " + item.KindName());
+        throw DiagramError(item.loc(),
+                           "a connection must be a string such as \"a -> b.in1\", "
+                           "not " +
+                               item.KindName());
       file.connections.push_back({item.scalar(), item.loc()});
     }
   }

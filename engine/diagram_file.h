@@ -10,10 +10,10 @@ namespace wiresim {
 
 struct BlockEntry {
   std::string name;
-  SourceLoc loc;         // of the block's name (the key)
+  SourceLoc loc;  // of the block's name (the key)
   std::string type;
   SourceLoc type_loc;
-  const YNode* node;     // the block's mapping: type and parameters
+  const YNode* node;  // the block's mapping: type and parameters
 };
 
 struct ConnectionEntry {
@@ -25,7 +25,7 @@ struct DiagramFile {
   std::string path;
   std::string name;
   std::string description;
-  YNode root;                  // owns every node below
+  YNode root;                         // owns every node below
   const YNode* parameters = nullptr;  // mapping, or null when absent
   const YNode* simulation = nullptr;  // mapping, or null when absent
   std::vector<BlockEntry> blocks;

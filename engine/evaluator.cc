@@ -102,8 +102,8 @@ void Evaluator::CalcDerivatives(double* xdot) {
 void Evaluator::CalcZeroCrossings(double* g) {
   for (int b : zc_blocks_) {
     Block& block = *cd_.flat.blocks[b].block;
-    block.CalcZeroCrossings(contexts_[b],
-                            {g + cd_.info[b].zc_offset, static_cast<size_t>(block.num_zero_crossings())});
+    block.CalcZeroCrossings(
+        contexts_[b], {g + cd_.info[b].zc_offset, static_cast<size_t>(block.num_zero_crossings())});
   }
 }
 
@@ -134,7 +134,8 @@ void Evaluator::OnSampleHits() {
 void Evaluator::UpdateDiscrete() {
   run_.major = true;
   for (int b : discrete_blocks_)
-    if (run_.rate_hit[cd_.info[b].rate_index]) cd_.flat.blocks[b].block->UpdateDiscrete(contexts_[b]);
+    if (run_.rate_hit[cd_.info[b].rate_index])
+      cd_.flat.blocks[b].block->UpdateDiscrete(contexts_[b]);
 }
 
 void Evaluator::CompleteMajorStep() {
@@ -252,8 +253,7 @@ void Evaluator::SolveLoop(int loop_index, bool major, bool* modes_changed) {
   }
   std::string names;
   for (int b : loop.order) names += (names.empty() ? "" : ", ") + cd_.flat.blocks[b].name;
-  throw SimulationError(run_.time, "the algebraic loop through " + names +
-                                       " did not converge");
+  throw SimulationError(run_.time, "the algebraic loop through " + names + " did not converge");
 }
 
 }  // namespace wiresim

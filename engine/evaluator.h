@@ -37,8 +37,8 @@ class Evaluator {
   // Event hooks. `directions` has one entry per zero-crossing function of the diagram.
   // Returns the block that owns the first located crossing, or -1.
   int HandleZeroCrossings(const std::vector<int>& directions, double* x_mutable);
-  void OnSampleHits();      // blocks whose rate hits now (run().rate_hit)
-  void UpdateDiscrete();    // the same blocks, after the outputs
+  void OnSampleHits();    // blocks whose rate hits now (run().rate_hit)
+  void UpdateDiscrete();  // the same blocks, after the outputs
   void CompleteMajorStep();
   // The earliest time event any block asks for, strictly after run().time.
   double NextTimeEvent();

@@ -13,6 +13,12 @@ namespace {
 
 double Atan2(double y, double x) { return std::atan2(y, x); }
 
+// An expression as quoted in a message: a very long one (a million characters) is cut.
+std::string Quoted(const std::string& expr) {
+  if (expr.size() <= 200) return expr;
+  return expr.substr(0, 120) + "... (" + std::to_string(expr.size()) + " characters)";
+}
+
 // A parser with the language's constants and functions, and nothing bound yet.
 std::unique_ptr<mu::Parser> MakeParser() {
   auto p = std::make_unique<mu::Parser>();
@@ -58,17 +64,17 @@ double EvaluateScalarExpression(const YNode& node, const Workspace& ws, const st
   std::vector<std::string> names = UsedNames(expr, &error, &error_pos);
   if (!error.empty())
     throw DiagramError(OffsetLoc(node, error_pos),
-                       what + ": cannot parse expression '" + expr + "': " + error);
+                       what + ": cannot parse expression '" + Quoted(expr) + "': " + error);
   auto p = MakeParser();
   for (const std::string& name : names) {
     const Value* v = ws.Find(name);
     if (v == nullptr) {
       std::string known;
       for (const std::string& n : ws.names()) known += (known.empty() ? "" : ", ") + n;
-      throw DiagramError(OffsetLoc(node, static_cast<int>(expr.find(name))),
-                         what + ": undefined name '" + name + "' in '" + expr + "'" +
-                             (known.empty() ? " (the workspace is empty)"
-                                            : " (defined: " + known + ")"));
+      throw DiagramError(
+          OffsetLoc(node, static_cast<int>(expr.find(name))),
+          what + ": undefined name '" + name + "' in '" + Quoted(expr) + "'" +
+              (known.empty() ? " (the workspace is empty)" : " (defined: " + known + ")"));
     }
     if (!v->is_scalar())
       throw DiagramError(node.loc(), what + ": '" + name + "' is " + v->ShapeName() +
@@ -82,7 +88,7 @@ double EvaluateScalarExpression(const YNode& node, const Workspace& ws, const st
     return p->Eval();
   } catch (const mu::Parser::exception_type& e) {
     throw DiagramError(OffsetLoc(node, e.GetPos()),
-                       what + ": cannot evaluate '" + expr + "': " + e.GetMsg());
+                       what + ": cannot evaluate '" + Quoted(expr) + "': " + e.GetMsg());
   }
 }
 
@@ -123,9 +129,9 @@ bool IsValidName(const std::string& name) {
 
 bool IsReservedName(const std::string& name) {
   static const std::set<std::string> kReserved = {
-      "pi",   "e",    "t",     "u",     "sin",  "cos",   "tan",  "asin", "acos",
-      "atan", "atan2", "sinh", "cosh",  "tanh", "exp",   "log",  "log10", "sqrt",
-      "abs",  "min",  "max",   "ln",    "log2", "sign",  "rint", "sum",  "avg"};
+      "pi",   "e",     "t",    "u",    "sin",  "cos",  "tan",  "asin",  "acos",
+      "atan", "atan2", "sinh", "cosh", "tanh", "exp",  "log",  "log10", "sqrt",
+      "abs",  "min",   "max",  "ln",   "log2", "sign", "rint", "sum",   "avg"};
   if (kReserved.count(name)) return true;
   // u1, u2, ... name Fcn inputs.
   if (name.size() > 1 && name[0] == 'u' &&
@@ -138,8 +144,9 @@ void Workspace::Define(const std::string& name, Value value, const SourceLoc& lo
   if (!IsValidName(name))
     throw DiagramError(loc, "'" + name + "' is not a valid name ([A-Za-z_][A-Za-z0-9_]*)");
   if (IsReservedName(name))
-    throw DiagramError(loc, "'" + name + "' is reserved (a constant, function or Fcn input "
-                            "name) and cannot be a parameter name");
+    throw DiagramError(loc, "'" + name +
+                                "' is reserved (a constant, function or Fcn input "
+                                "name) and cannot be a parameter name");
   if (!values_.count(name)) order_.push_back(name);
   values_[name] = std::move(value);
 }
@@ -215,15 +222,18 @@ Value EvaluateValue(const YNode& node, const Workspace& ws, const std::string& w
       for (size_t i = 0; i < node.size(); ++i) {
         const YNode& item = node.items()[i];
         if (!item.is_scalar())
-          throw DiagramError(item.loc(), what + ": a list element must be a number or an "
-                                                "expression, not " + item.KindName());
+          throw DiagramError(item.loc(), what +
+                                             ": a list element must be a number or an "
+                                             "expression, not " +
+                                             item.KindName());
         v(i) = EvaluateScalarNode(item, ws, what, rules);
       }
       return Value::Vector(v);
     }
     if (!all_lists)
-      throw DiagramError(node.loc(), what + ": a matrix is a list of lists; this list mixes "
-                                            "numbers and lists");
+      throw DiagramError(node.loc(), what +
+                                         ": a matrix is a list of lists; this list mixes "
+                                         "numbers and lists");
     const size_t cols = node.items()[0].size();
     Eigen::MatrixXd m(node.size(), cols);
     for (size_t r = 0; r < node.size(); ++r) {
@@ -235,15 +245,17 @@ Value EvaluateValue(const YNode& node, const Workspace& ws, const std::string& w
       for (size_t c = 0; c < cols; ++c) {
         const YNode& item = row.items()[c];
         if (!item.is_scalar())
-          throw DiagramError(item.loc(), what + ": a matrix element must be a number or an "
-                                                "expression, not " + item.KindName());
+          throw DiagramError(item.loc(), what +
+                                             ": a matrix element must be a number or an "
+                                             "expression, not " +
+                                             item.KindName());
         m(r, c) = EvaluateScalarNode(item, ws, what, rules);
       }
     }
     return Value::Matrix(m);
   }
-  throw DiagramError(node.loc(), what + ": expected a number, an expression or a list, not " +
-                                     node.KindName());
+  throw DiagramError(node.loc(),
+                     what + ": expected a number, an expression or a list, not " + node.KindName());
 }
 
 CompiledExpression::CompiledExpression(const std::string& expr, const Workspace& ws,
@@ -253,7 +265,7 @@ CompiledExpression::CompiledExpression(const std::string& expr, const Workspace&
   std::string error;
   int pos = -1;
   std::vector<std::string> names = UsedNames(expr, &error, &pos);
-  if (!error.empty()) throw ParamError(param, "cannot parse '" + expr + "': " + error);
+  if (!error.empty()) throw ParamError(param, "cannot parse '" + Quoted(expr) + "': " + error);
   static double dummy = 0;
   for (const std::string& name : names) {
     bool is_variable = false;
@@ -268,19 +280,19 @@ CompiledExpression::CompiledExpression(const std::string& expr, const Workspace&
       std::string known;
       for (const std::string& n : variables) known += (known.empty() ? "" : ", ") + n;
       for (const std::string& n : ws.names()) known += (known.empty() ? "" : ", ") + n;
-      throw ParamError(param, "undefined name '" + name + "' in '" + expr + "' (known: " +
-                                  known + ")");
+      throw ParamError(param,
+                       "undefined name '" + name + "' in '" + Quoted(expr) + "' (known: " + known + ")");
     }
     if (!v->is_scalar())
-      throw ParamError(param, "'" + name + "' is " + v->ShapeName() +
-                                  "; Fcn expressions work on scalars");
+      throw ParamError(param,
+                       "'" + name + "' is " + v->ShapeName() + "; Fcn expressions work on scalars");
     parser_->DefineConst(name, v->scalar());
   }
   try {
     parser_->SetExpr(expr);
     parser_->Eval();  // parse now, so that the first evaluation in a run does not allocate
   } catch (const mu::Parser::exception_type& e) {
-    throw ParamError(param, "cannot parse '" + expr + "': " + e.GetMsg());
+    throw ParamError(param, "cannot parse '" + Quoted(expr) + "': " + e.GetMsg());
   }
 }
 

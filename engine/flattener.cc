@@ -72,12 +72,10 @@ class Flattener {
   // The top-level file is open too: a subsystem naming it is a cycle.
   void OpenRoot(const std::string& canonical) { include_stack_.push_back(canonical); }
 
-  FilePorts Instantiate(const std::string& path, const std::string& prefix,
-                        FileOverrides overrides, const SourceLoc& ref, int depth,
-                        const SourceLoc& owner_loc) {
+  FilePorts Instantiate(const std::string& path, const std::string& prefix, FileOverrides overrides,
+                        const SourceLoc& ref, int depth, const SourceLoc& owner_loc) {
     if (depth > kMaxDepth)
-      throw DiagramError(ref, "subsystems nested more than " + std::to_string(kMaxDepth) +
-                                  " deep");
+      throw DiagramError(ref, "subsystems nested more than " + std::to_string(kMaxDepth) + " deep");
     files_.push_back(std::make_unique<DiagramFile>(LoadDiagramFile(path, ref)));
     const DiagramFile& file = *files_.back();
     workspaces_.push_back(std::make_unique<Workspace>());
@@ -101,8 +99,7 @@ class Flattener {
       if (entity.leaf >= 0) {
         const FlatBlock& fb = out_->blocks[entity.leaf];
         if (fb.role == StructuralRole::kInport) ports.inputs.push_back({entry.name, entity.leaf});
-        if (fb.role == StructuralRole::kOutport)
-          ports.outputs.push_back({entry.name, entity.leaf});
+        if (fb.role == StructuralRole::kOutport) ports.outputs.push_back({entry.name, entity.leaf});
         out_->blocks[entity.leaf].parent_loc = owner_loc;
       }
       local.emplace(entry.name, std::move(entity));
@@ -124,8 +121,7 @@ class Flattener {
       throw DiagramError(loc, "--set expects NAME=VALUE or BLOCK.PARAM=VALUE, got '" + arg + "'");
     std::string name = Trim(arg.substr(0, eq));
     YNode value = ParseYaml(arg.substr(eq + 1), "--set " + name);
-    if (value.is_null())
-      throw DiagramError(loc, "--set " + name + ": the value is empty");
+    if (value.is_null()) throw DiagramError(loc, "--set " + name + ": the value is empty");
     size_t dot = name.find('.');
     if (dot == std::string::npos) {
       if (!IsValidName(name)) throw DiagramError(loc, "--set: '" + name + "' is not a name");
@@ -156,10 +152,10 @@ class Flattener {
     }
     for (const auto& [name, o] : overrides.params) {
       if (o.used) continue;
-      throw DiagramError(o.loc, "'" + file.path + "' has no parameter '" + name + "'" +
-                                    (ws.empty() ? " (it has no parameters)"
-                                                : " (its parameters: " + JoinNames(ws.names()) +
-                                                      ")"));
+      throw DiagramError(o.loc,
+                         "'" + file.path + "' has no parameter '" + name + "'" +
+                             (ws.empty() ? " (it has no parameters)"
+                                         : " (its parameters: " + JoinNames(ws.names()) + ")"));
     }
   }
 
@@ -170,10 +166,10 @@ class Flattener {
     const BlockTypeInfo* info = registry.Find(entry.type);
     if (info == nullptr) {
       std::string near = registry.Nearest(entry.type);
-      throw DiagramError(entry.type_loc, "block '" + entry.name + "': unknown block type '" +
-                                             entry.type + "'" +
-                                             (near.empty() ? "" : "; did you mean '" + near + "'?") +
-                                             " (`wiresim blocks` lists them)");
+      throw DiagramError(entry.type_loc,
+                         "block '" + entry.name + "': unknown block type '" + entry.type + "'" +
+                             (near.empty() ? "" : "; did you mean '" + near + "'?") +
+                             " (`wiresim blocks` lists them)");
     }
     // The parameters as written, then the command line's on top.
     YNode params = YNode::Mapping(entry.node->loc());
@@ -197,8 +193,8 @@ class Flattener {
     }
 
     const std::string full_name = prefix + entry.name;
-    if (entry.type == kSubsystemType) return InstantiateSubsystem(file, entry, params, ws, deeper,
-                                                                  full_name, depth);
+    if (entry.type == kSubsystemType)
+      return InstantiateSubsystem(file, entry, params, ws, deeper, full_name, depth);
 
     BlockParams bp(full_name, &ws);
     for (const ParamSpec& spec : info->params) EvaluateParam(spec, params, entry, ws, &bp);
@@ -213,9 +209,9 @@ class Flattener {
       fb.block = info->factory(bp);
     } catch (const ParamError& e) {
       const YNode* node = params.Find(e.param());
-      throw DiagramError(node ? node->loc() : entry.loc,
-                         "block '" + full_name + "' (" + entry.type + "): parameter '" +
-                             e.param() + "': " + e.what());
+      throw DiagramError(node ? node->loc() : entry.loc, "block '" + full_name + "' (" +
+                                                             entry.type + "): parameter '" +
+                                                             e.param() + "': " + e.what());
     } catch (const WidthError& e) {
       throw DiagramError(entry.loc, "block '" + full_name + "' (" + entry.type + "): " + e.what());
     }
@@ -232,8 +228,9 @@ class Flattener {
                                    const std::string& full_name, int depth) {
     const YNode* file_node = params.Find("file");
     if (file_node == nullptr)
-      throw DiagramError(entry.loc, "block '" + full_name + "' (Subsystem): missing required "
-                                                            "parameter 'file'");
+      throw DiagramError(entry.loc, "block '" + full_name +
+                                        "' (Subsystem): missing required "
+                                        "parameter 'file'");
     const std::string& rel = RequireScalar(*file_node, "parameter 'file'");
     std::filesystem::path base = std::filesystem::path(file.path).parent_path();
     std::string child_path = (base / rel).lexically_normal().string();
@@ -256,8 +253,7 @@ class Flattener {
     }
     for (const BlockOverride& o : deeper) {
       size_t dot = o.path.find('.');
-      child.blocks[o.path.substr(0, dot)].push_back(
-          {o.path.substr(dot + 1), o.value, o.loc});
+      child.blocks[o.path.substr(0, dot)].push_back({o.path.substr(dot + 1), o.value, o.loc});
     }
     include_stack_.push_back(canonical);
     LocalEntity entity;
@@ -273,10 +269,10 @@ class Flattener {
     if (info.FindParam(name) != nullptr) return;
     std::vector<std::string> known;
     for (const ParamSpec& p : info.params) known.push_back(p.name);
-    throw DiagramError(loc, "block '" + entry.name + "': unknown parameter '" + name + "' for " +
-                                info.name +
-                                (known.empty() ? " (it takes no parameters)"
-                                               : " (known: " + JoinNames(known) + ")"));
+    throw DiagramError(
+        loc,
+        "block '" + entry.name + "': unknown parameter '" + name + "' for " + info.name +
+            (known.empty() ? " (it takes no parameters)" : " (known: " + JoinNames(known) + ")"));
   }
 
   void EvaluateParam(const ParamSpec& spec, const YNode& params, const BlockEntry& entry,
@@ -307,12 +303,12 @@ class Flattener {
       }
       case ParamKind::kBool: {
         const std::string& s = node->is_scalar() ? node->scalar() : "";
-        if (node->is_scalar() && !node->quoted() && (s == "true" || s == "True" || s == "false" ||
-                                                     s == "False")) {
+        if (node->is_scalar() && !node->quoted() &&
+            (s == "true" || s == "True" || s == "false" || s == "False")) {
           bp->SetBool(spec.name, s == "true" || s == "True");
         } else {
-          throw DiagramError(node->loc(), what + ": expected true or false, not " +
-                                              node->KindName());
+          throw DiagramError(node->loc(),
+                             what + ": expected true or false, not " + node->KindName());
         }
         break;
       }
@@ -341,8 +337,8 @@ class Flattener {
       case ParamKind::kInteger:
         if (!v.is_scalar()) fail("a whole number");
         if (v.scalar() != std::floor(v.scalar()) || std::abs(v.scalar()) > 1e9)
-          throw DiagramError(node.loc(), what + ": expected a whole number, got " +
-                                             FormatDouble(v.scalar()));
+          throw DiagramError(node.loc(),
+                             what + ": expected a whole number, got " + FormatDouble(v.scalar()));
         break;
       case ParamKind::kVector:
         if (v.is_matrix() && v.rows() != 1 && v.cols() != 1) fail("a vector");
@@ -369,8 +365,9 @@ class Flattener {
     Value v = EvaluateValue(node, ws, what);
     if (!v.is_scalar() || v.scalar() != std::floor(v.scalar()) || v.scalar() < 1 ||
         v.scalar() > 10000)
-      throw DiagramError(node.loc(), what + ": expected a list of names or a count from 1 to "
-                                            "10000");
+      throw DiagramError(node.loc(), what +
+                                         ": expected a list of names or a count from 1 to "
+                                         "10000");
     for (int i = 1; i <= static_cast<int>(v.scalar()); ++i)
       names.push_back("in" + std::to_string(i));
     return names;
@@ -400,19 +397,18 @@ class Flattener {
                      const std::string& prefix) {
     size_t arrow = c.text.find("->");
     if (arrow == std::string::npos || c.text.find("->", arrow + 2) != std::string::npos)
-      throw DiagramError(c.loc, "cannot parse connection '" + c.text +
-                                    "': expected 'SOURCE -> DEST[, DEST...]'");
+      throw DiagramError(
+          c.loc, "cannot parse connection '" + c.text + "': expected 'SOURCE -> DEST[, DEST...]'");
     Endpoint src = ParseEndpoint(c.text.substr(0, arrow), c);
     auto [src_block, src_port] = ResolveSource(src, local, prefix);
     std::string rest = c.text.substr(arrow + 2);
     size_t start = 0;
     while (true) {
       size_t comma = rest.find(',', start);
-      std::string piece = rest.substr(start, comma == std::string::npos ? std::string::npos
-                                                                        : comma - start);
+      std::string piece =
+          rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
       if (Trim(piece).empty())
-        throw DiagramError(c.loc, "cannot parse connection '" + c.text +
-                                      "': an empty destination");
+        throw DiagramError(c.loc, "cannot parse connection '" + c.text + "': an empty destination");
       Endpoint dst = ParseEndpoint(piece, c);
       auto [dst_block, dst_port] = ResolveDest(dst, local, prefix);
       out_->edges.push_back({src_block, src_port, dst_block, dst_port, c.loc});
@@ -462,7 +458,8 @@ class Flattener {
     return PortError(e, entity, names, /*is_source=*/true, prefix);
   }
 
-  std::pair<int, int> ResolveDest(const Endpoint& e, const std::map<std::string, LocalEntity>& local,
+  std::pair<int, int> ResolveDest(const Endpoint& e,
+                                  const std::map<std::string, LocalEntity>& local,
                                   const std::string& prefix) {
     const LocalEntity& entity = FindEntity(e, local, prefix);
     std::vector<std::string> names;
@@ -500,9 +497,8 @@ class Flattener {
       if (is_source && b.FindInput(e.port) >= 0) hint = "; '" + e.port + "' is an input";
       if (!is_source && b.FindOutput(e.port) >= 0) hint = "; '" + e.port + "' is an output";
     }
-    throw DiagramError(e.loc, desc + " has no " + kind + " '" + e.port + "'" + hint + " (" +
-                                  kind + "s: " + (names.empty() ? "none" : JoinNames(names)) +
-                                  ")");
+    throw DiagramError(e.loc, desc + " has no " + kind + " '" + e.port + "'" + hint + " (" + kind +
+                                  "s: " + (names.empty() ? "none" : JoinNames(names)) + ")");
   }
 
   FlatDiagram* out_;

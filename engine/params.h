@@ -65,7 +65,9 @@ class BlockParams {
   // Filled by the compiler.
   void SetNumeric(const std::string& name, Value v) { numeric_[name] = std::move(v); }
   void SetText(const std::string& name, std::string v) { text_[name] = std::move(v); }
-  void SetNames(const std::string& name, std::vector<std::string> v) { names_[name] = std::move(v); }
+  void SetNames(const std::string& name, std::vector<std::string> v) {
+    names_[name] = std::move(v);
+  }
   void SetMapping(const std::string& name, YNode v) { mapping_[name] = std::move(v); }
   void SetBool(const std::string& name, bool v) { bool_[name] = v; }
   void MarkSet(const std::string& name) { set_.push_back(name); }

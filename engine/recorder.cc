@@ -4,8 +4,8 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cmath>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -49,15 +49,14 @@ Recorder::Recorder(const CompiledDiagram& cd, const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec || !std::filesystem::is_directory(dir))
-    throw DiagramError({}, "cannot create output directory '" + dir + "': " +
-                               (ec ? ec.message() : "a file of that name exists"));
+    throw DiagramError({}, "cannot create output directory '" + dir +
+                               "': " + (ec ? ec.message() : "a file of that name exists"));
   for (size_t b = 0; b < cd.flat.blocks.size(); ++b) {
     const Block& block = *cd.flat.blocks[b].block;
     if (!block.records_inputs()) continue;
     std::string path = (std::filesystem::path(dir) / (cd.flat.blocks[b].name + ".csv")).string();
     int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0)
-      throw DiagramError({}, "cannot write '" + path + "': " + std::strerror(errno));
+    if (fd < 0) throw DiagramError({}, "cannot write '" + path + "': " + std::strerror(errno));
     File f{static_cast<int>(b), block.record_decimation(), fd, "", path};
     std::vector<std::string> names = ColumnNames(cd, static_cast<int>(b));
     for (size_t k = 0; k < names.size(); ++k) f.buffer += (k ? "," : "") + names[k];
@@ -65,7 +64,14 @@ Recorder::Recorder(const CompiledDiagram& cd, const std::string& dir) {
     files_.push_back(std::move(f));
     paths_.push_back(path);
   }
-  Flush();
+  // A header that cannot be written (a full disk, a file that is /dev/full) is known before the
+  // run: a DiagramError, as for a file that cannot be opened (it escaped the CLI's handler).
+  try {
+    Flush();
+  } catch (const std::runtime_error& e) {
+    for (File& f : files_) ::close(f.fd);
+    throw DiagramError({}, e.what());
+  }
   last_flush_ = std::chrono::steady_clock::now();
 }
 
@@ -105,6 +111,16 @@ void Recorder::WriteOut(File& f) {
     if (n < 0) {
       if (errno == EINTR) continue;
       std::string why = std::strerror(errno);
+      // A write cut short (a file size limit, a full disk) may have left part of a row: cut
+      // the file back to the last whole row written, so that it holds only complete rows.
+      size_t whole = done == 0 ? std::string::npos : f.buffer.rfind('\n', done - 1);
+      size_t partial = done - (whole == std::string::npos ? 0 : whole + 1);
+      off_t end = ::lseek(f.fd, 0, SEEK_CUR);
+      if (partial > 0 && end >= static_cast<off_t>(partial)) {
+        if (::ftruncate(f.fd, end - static_cast<off_t>(partial)) != 0) {
+          // Nothing more to do: the error below is reported either way.
+        }
+      }
       f.buffer.clear();
       throw std::runtime_error("cannot write '" + f.path + "': " + why);
     }

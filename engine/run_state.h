@@ -8,9 +8,9 @@ namespace wiresim {
 
 struct RunState {
   double time = 0;
-  const double* x = nullptr;   // continuous states of the whole diagram
-  double* x_mutable = nullptr; // non-null only where blocks may reset states (start, events)
-  double* xdot = nullptr;      // derivatives, during CalcDerivatives
+  const double* x = nullptr;    // continuous states of the whole diagram
+  double* x_mutable = nullptr;  // non-null only where blocks may reset states (start, events)
+  double* xdot = nullptr;       // derivatives, during CalcDerivatives
   bool major = false;
   std::vector<char> rate_hit;  // per sample rate: does it hit now (during a hit's output pass)
 

@@ -9,10 +9,14 @@ namespace wiresim {
 
 const char* SolverName(SolverKind k) {
   switch (k) {
-    case SolverKind::kBdf: return "bdf";
-    case SolverKind::kAdams: return "adams";
-    case SolverKind::kRk4: return "rk4";
-    case SolverKind::kEuler: return "euler";
+    case SolverKind::kBdf:
+      return "bdf";
+    case SolverKind::kAdams:
+      return "adams";
+    case SolverKind::kRk4:
+      return "rk4";
+    case SolverKind::kEuler:
+      return "euler";
   }
   return "?";
 }
@@ -42,8 +46,8 @@ SimulationSettings ReadSimulationSettings(const YNode* node, const Workspace& ws
       return v.scalar();
     };
     auto positive = [&](double x) {
-      if (!(x > 0)) throw DiagramError(value.loc(), what + " must be positive, got " +
-                                                        FormatDouble(x));
+      if (!(x > 0))
+        throw DiagramError(value.loc(), what + " must be positive, got " + FormatDouble(x));
       return x;
     };
     if (k == "start_time") {
@@ -52,8 +56,8 @@ SimulationSettings ReadSimulationSettings(const YNode* node, const Workspace& ws
       s.stop_time = number();
     } else if (k == "solver") {
       if (!value.is_scalar() || !ParseSolverName(value.scalar(), &s.solver))
-        throw DiagramError(value.loc(), "unknown solver " + value.KindName() +
-                                            " (known: bdf, adams, rk4, euler)");
+        throw DiagramError(
+            value.loc(), "unknown solver " + value.KindName() + " (known: bdf, adams, rk4, euler)");
     } else if (k == "rel_tol") {
       s.rel_tol = positive(number());
     } else if (k == "abs_tol") {
@@ -71,8 +75,8 @@ SimulationSettings ReadSimulationSettings(const YNode* node, const Workspace& ws
       } else if (value.is_scalar() && value.scalar() == "error") {
         s.algebraic_loops = LoopPolicy::kError;
       } else {
-        throw DiagramError(value.loc(), "algebraic_loops must be 'solve' or 'error', not " +
-                                            value.KindName());
+        throw DiagramError(value.loc(),
+                           "algebraic_loops must be 'solve' or 'error', not " + value.KindName());
       }
     } else if (k == "max_consecutive_zero_crossings") {
       double n = positive(number());
@@ -81,9 +85,10 @@ SimulationSettings ReadSimulationSettings(const YNode* node, const Workspace& ws
       s.max_consecutive_zero_crossings = static_cast<int>(n);
     } else {
       throw DiagramError(key.loc(),
-                         "unknown key '" + k + "' in 'simulation' (known: start_time, stop_time, "
-                         "solver, rel_tol, abs_tol, max_step, step, output_interval, "
-                         "algebraic_loops, max_consecutive_zero_crossings)");
+                         "unknown key '" + k +
+                             "' in 'simulation' (known: start_time, stop_time, "
+                             "solver, rel_tol, abs_tol, max_step, step, output_interval, "
+                             "algebraic_loops, max_consecutive_zero_crossings)");
     }
   }
   return s;
@@ -99,8 +104,8 @@ void ValidateSettings(const SimulationSettings& s, const SourceLoc& where) {
     throw DiagramError(where, "output_interval " + FormatDouble(s.output_interval) +
                                   " gives more than 1e9 output rows; raise it");
   if (!s.variable_step() && span / s.step > 1e10)
-    throw DiagramError(where, "step " + FormatDouble(s.step) +
-                                  " gives more than 1e10 steps; raise it");
+    throw DiagramError(where,
+                       "step " + FormatDouble(s.step) + " gives more than 1e10 steps; raise it");
 }
 
 }  // namespace wiresim

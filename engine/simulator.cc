@@ -38,10 +38,12 @@ class Simulator::Impl {
     dirs_.assign(nz_, 0);
     next_hit_.assign(cd.rates.size(), 0);
     max_step_ = s_.max_step > 0 ? s_.max_step : kInfinity;
-    for (const FlatBlock& fb : cd.flat.blocks) max_step_ = std::min(max_step_, fb.block->max_step_sec());
+    for (const FlatBlock& fb : cd.flat.blocks)
+      max_step_ = std::min(max_step_, fb.block->max_step_sec());
     const double span = s_.stop_time - s_.start_time;
     last_grid_ = static_cast<long>(std::floor(span / s_.output_interval + 1e-9));
-    if (s_.start_time + last_grid_ * s_.output_interval < s_.stop_time - TimeTolerance(s_.stop_time))
+    if (s_.start_time + last_grid_ * s_.output_interval <
+        s_.stop_time - TimeTolerance(s_.stop_time))
       ++last_grid_;  // the stop time itself closes the grid
   }
 
@@ -55,8 +57,7 @@ class Simulator::Impl {
       ev_.run().x = x_.data();
       for (size_t r = 0; r < cd_.rates.size(); ++r) {
         const SampleTime& rate = cd_.rates[r];
-        next_hit_[r] = static_cast<long>(
-            std::ceil((t - rate.offset_sec) / rate.period_sec - 1e-9));
+        next_hit_[r] = static_cast<long>(std::ceil((t - rate.offset_sec) / rate.period_sec - 1e-9));
         if (next_hit_[r] < 0) next_hit_[r] = 0;
       }
       ProcessEvent(t);
@@ -112,7 +113,8 @@ class Simulator::Impl {
 
   // After a major step at t: the grid point at t, if there is one.
   void RecordAt(double t) {
-    while (GridLeft() && std::abs(GridTime(next_grid_) - t) <= TimeTolerance(t)) RecordGrid(GridTime(next_grid_));
+    while (GridLeft() && std::abs(GridTime(next_grid_) - t) <= TimeTolerance(t))
+      RecordGrid(GridTime(next_grid_));
   }
 
   // ---- time events ----
@@ -188,10 +190,11 @@ class Simulator::Impl {
     if (t - last_crossing_ <= ZeroCrossingResolution(t)) {
       if (++consecutive_crossings_ >= s_.max_consecutive_zero_crossings) {
         std::string name = block >= 0 ? cd_.flat.blocks[block].name : "?";
-        throw SimulationError(
-            t, "block '" + name + "': " + std::to_string(consecutive_crossings_) +
-                   " consecutive zero crossings (a signal chattering across zero, as a sliding mode on sgn does; give the "
-                   "law a boundary layer, or raise max_consecutive_zero_crossings)");
+        throw SimulationError(t,
+                              "block '" + name + "': " + std::to_string(consecutive_crossings_) +
+                                  " consecutive zero crossings (a signal chattering across zero, "
+                                  "as a sliding mode on sgn does; give the "
+                                  "law a boundary layer, or raise max_consecutive_zero_crossings)");
       }
     } else {
       consecutive_crossings_ = 1;
@@ -209,8 +212,9 @@ class Simulator::Impl {
     }
     if (t_after - t_before <= 4 * TimeTolerance(t_after)) {
       if (++stalled_steps_ > 1000)
-        throw SimulationError(t_after, "the step size fell below the time resolution (a "
-                                           "singularity or a finite-time blow-up?)");
+        throw SimulationError(t_after,
+                              "the step size fell below the time resolution (a "
+                              "singularity or a finite-time blow-up?)");
     } else {
       stalled_steps_ = 0;
     }
@@ -284,8 +288,8 @@ class Simulator::Impl {
         int flag = cvode.Step(t_event, &tret);
         if (callback_error_) std::rethrow_exception(callback_error_);
         if (flag < 0)
-          throw SimulationError(tret, "CVODE gave up with " + CvodeIntegrator::FlagName(flag) +
-                                          Advice(flag));
+          throw SimulationError(
+              tret, "CVODE gave up with " + CvodeIntegrator::FlagName(flag) + Advice(flag));
         bool at_event = flag == CV_TSTOP_RETURN || tret >= t_event - TimeTolerance(t_event);
         if (at_event) tret = t_event;
         bool is_root = flag == CV_ROOT_RETURN;
@@ -329,13 +333,16 @@ class Simulator::Impl {
       case CV_TOO_MUCH_WORK:
         return " (too many steps: the solution may blow up in finite time, or the problem is "
                "stiff for the chosen solver)";
-      case CV_TOO_CLOSE: return " (start and stop times too close)";
+      case CV_TOO_CLOSE:
+        return " (start and stop times too close)";
       case CV_ERR_FAILURE:
       case CV_CONV_FAILURE:
         return " (the step size fell to the minimum: a singularity or a finite-time blow-up?)";
       case CV_RHSFUNC_FAIL:
-      case CV_RTFUNC_FAIL: return " (the right-hand side failed)";
-      default: return "";
+      case CV_RTFUNC_FAIL:
+        return " (the right-hand side failed)";
+      default:
+        return "";
     }
   }
 
@@ -353,7 +360,8 @@ class Simulator::Impl {
     Derivatives(t + 0.5 * h, stage_.data(), k3_.data());
     for (int i = 0; i < n_; ++i) stage_[i] = x[i] + h * k3_[i];
     Derivatives(t + h, stage_.data(), k4_.data());
-    for (int i = 0; i < n_; ++i) out[i] = x[i] + h / 6.0 * (k1_[i] + 2 * k2_[i] + 2 * k3_[i] + k4_[i]);
+    for (int i = 0; i < n_; ++i)
+      out[i] = x[i] + h / 6.0 * (k1_[i] + 2 * k2_[i] + 2 * k3_[i] + k4_[i]);
   }
 
   int StageEvaluations() const { return s_.solver == SolverKind::kEuler ? 1 : 4; }

@@ -19,8 +19,8 @@ class InportBlock : public Block {
     if (p.IsSet("width")) {
       width = p.Integer("width");
       if (width < 1 || width > 100000000)
-        throw ParamError("width", "a port width must be between 1 and 1e8, got " +
-                                      std::to_string(width));
+        throw ParamError("width",
+                         "a port width must be between 1 and 1e8, got " + std::to_string(width));
     }
     double default_value = p.IsSet("default") ? p.Scalar("default") : 0.0;
     if (p.IsSet("default")) {

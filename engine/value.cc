@@ -25,10 +25,12 @@ Eigen::VectorXd Value::vector() const {
 
 std::string Value::ShapeName() const {
   switch (shape_) {
-    case Shape::kScalar: return "a scalar";
-    case Shape::kVector: return "a vector of " + std::to_string(size());
-    case Shape::kMatrix: return "a " + std::to_string(rows()) + "x" + std::to_string(cols()) +
-                                " matrix";
+    case Shape::kScalar:
+      return "a scalar";
+    case Shape::kVector:
+      return "a vector of " + std::to_string(size());
+    case Shape::kMatrix:
+      return "a " + std::to_string(rows()) + "x" + std::to_string(cols()) + " matrix";
   }
   return "?";
 }

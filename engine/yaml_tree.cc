@@ -1,8 +1,10 @@
 #include "engine/yaml_tree.h"
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <unordered_map>
 
 #include <yaml-cpp/depthguard.h>
 #include <yaml-cpp/eventhandler.h>
@@ -26,10 +28,14 @@ const YNode* YNode::FindKey(const std::string& key) const {
 
 std::string YNode::KindName() const {
   switch (kind_) {
-    case Kind::kNull: return "nothing";
-    case Kind::kScalar: return "'" + scalar_ + "'";
-    case Kind::kSequence: return "a list";
-    case Kind::kMapping: return "a mapping";
+    case Kind::kNull:
+      return "nothing";
+    case Kind::kScalar:
+      return "'" + scalar_ + "'";
+    case Kind::kSequence:
+      return "a list";
+    case Kind::kMapping:
+      return "a mapping";
   }
   return "?";
 }
@@ -72,6 +78,12 @@ void YNode::Set(const YNode& key, YNode value) {
 
 namespace {
 
+// Aliases copy the anchored tree: a file of a few lines can expand to billions of nodes (an
+// "alias bomb"), or, through a chain of anchors each holding an alias to the last, nest far
+// deeper than yaml-cpp's depth guard allows for what is written out. Both are bounded.
+constexpr size_t kMaxAliasNodes = 1000000;
+constexpr int kMaxHeight = 1000;
+
 // Builds a YNode tree from yaml-cpp's events with an explicit stack, so that deep nesting costs
 // heap, not C++ stack.
 class TreeBuilder : public YAML::EventHandler {
@@ -88,7 +100,15 @@ class TreeBuilder : public YAML::EventHandler {
   void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
     auto it = anchors_.find(anchor);
     if (it == anchors_.end()) throw DiagramError(Loc(mark), "unknown alias");
-    Add(it->second, 0);
+    const Anchored& a = it->second;
+    alias_nodes_ += a.count;
+    if (alias_nodes_ > kMaxAliasNodes)
+      throw DiagramError(Loc(mark), "YAML aliases expand to more than " +
+                                        std::to_string(kMaxAliasNodes) + " nodes");
+    if (static_cast<int>(stack_.size()) + a.height > kMaxHeight)
+      throw DiagramError(Loc(mark), "YAML nested too deeply through aliases (more than " +
+                                        std::to_string(kMaxHeight) + " levels)");
+    Add(a.node, 0, a.count, a.height);
   }
   void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
                 const std::string& value) override {
@@ -118,6 +138,16 @@ class TreeBuilder : public YAML::EventHandler {
     YNode node;
     YAML::anchor_t anchor;
     std::optional<YNode> pending_key;  // mappings: a key waiting for its value
+    // Mappings: the line of each key so far. YNode::FindKey is a linear scan, which made the
+    // duplicate check quadratic (minutes for a file of 100,000 blocks).
+    std::unordered_map<std::string, int> key_lines = {};
+    size_t count = 1;  // nodes in this subtree so far
+    int height = 1;    // levels in this subtree so far
+  };
+  struct Anchored {
+    YNode node;
+    size_t count;
+    int height;
   };
 
   SourceLoc Loc(const YAML::Mark& m) const { return {file_, m.line + 1, m.column + 1}; }
@@ -129,28 +159,32 @@ class TreeBuilder : public YAML::EventHandler {
   void Close() {
     Open top = std::move(stack_.back());
     stack_.pop_back();
-    Add(std::move(top.node), top.anchor);
+    Add(std::move(top.node), top.anchor, top.count, top.height);
   }
 
-  void Add(YNode node, YAML::anchor_t anchor) {
-    if (anchor != 0) anchors_[anchor] = node;
+  // `count` and `height` describe `node`'s subtree (1 and 1 for a scalar).
+  void Add(YNode node, YAML::anchor_t anchor, size_t count = 1, int height = 1) {
+    if (anchor != 0) anchors_[anchor] = {node, count, height};
     if (stack_.empty()) {
       root_ = std::move(node);
       return;
     }
     Open& top = stack_.back();
+    top.count += count;
+    top.height = std::max(top.height, height + 1);
     if (top.node.is_sequence()) {
       top.node.Append(std::move(node));
       return;
     }
     if (!top.pending_key) {
       if (!node.is_scalar())
-        throw DiagramError(node.loc(), "a mapping key must be a plain name, not " +
-                                           node.KindName());
-      if (const YNode* first = top.node.FindKey(node.scalar())) {
+        throw DiagramError(node.loc(),
+                           "a mapping key must be a plain name, not " + node.KindName());
+      auto [first, is_new] = top.key_lines.emplace(node.scalar(), node.loc().line);
+      if (!is_new) {
         throw DiagramError(node.loc(), "duplicate key '" + node.scalar() +
                                            "' (first defined at line " +
-                                           std::to_string(first->loc().line) + ")");
+                                           std::to_string(first->second) + ")");
       }
       top.pending_key = std::move(node);
       return;
@@ -162,7 +196,8 @@ class TreeBuilder : public YAML::EventHandler {
   std::string file_;
   std::vector<Open> stack_;
   std::optional<YNode> root_;
-  std::map<YAML::anchor_t, YNode> anchors_;
+  std::map<YAML::anchor_t, Anchored> anchors_;
+  size_t alias_nodes_ = 0;  // nodes copied by aliases so far
 };
 
 }  // namespace
@@ -179,9 +214,9 @@ YNode ParseYaml(const std::string& text, const std::string& file_name) {
       throw DiagramError({file_name, 1, 1}, "a diagram file holds one YAML document, not several");
     return root;
   } catch (const YAML::DeepRecursion& e) {
-    throw DiagramError({file_name, e.mark.line + 1, e.mark.column + 1},
-                       "YAML nested too deeply (more than " + std::to_string(e.depth()) +
-                           " levels)");
+    throw DiagramError(
+        {file_name, e.mark.line + 1, e.mark.column + 1},
+        "YAML nested too deeply (more than " + std::to_string(e.depth()) + " levels)");
   } catch (const YAML::Exception& e) {
     SourceLoc loc{file_name, e.mark.is_null() ? 1 : e.mark.line + 1,
                   e.mark.is_null() ? 1 : e.mark.column + 1};

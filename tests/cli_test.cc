@@ -47,7 +47,8 @@ TEST(CliRun, WritesTheCsvAndASummary) {
 TEST(CliRun, OptionsOverrideTheFile) {
   std::string dir = testing::TempDir();
   std::string path = WriteDiagram(dir, "decay.yaml", kDecay);
-  auto r = RunCli("run '" + path + "' -o '" + dir + "/o' --set a=3 --set x.initial=2 "
+  auto r = RunCli("run '" + path + "' -o '" + dir +
+                  "/o' --set a=3 --set x.initial=2 "
                   "--stop-time 3 --solver rk4 --quiet");
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_EQ(r.err, "");  // --quiet: no summary
@@ -66,11 +67,12 @@ TEST(CliRun, DefaultOutputDirectoryIsOut) {
 
 TEST(CliRun, InvalidDiagramExits2WithALocatedError) {
   std::string dir = testing::TempDir();
-  std::string path = WriteDiagram(dir, "bad.yaml",
-                                  "wiresim: 1\nblocks:\n  k: {type: Gain, gian: 1}\n");
+  std::string path =
+      WriteDiagram(dir, "bad.yaml", "wiresim: 1\nblocks:\n  k: {type: Gain, gian: 1}\n");
   auto r = RunCli("run '" + path + "' -o '" + dir + "/out'");
   EXPECT_EQ(r.exit_status, 2);
-  EXPECT_EQ(r.err.rfind(path + ":3:19: error: block 'k': unknown parameter 'gian'", 0), 0u) << r.err;
+  EXPECT_EQ(r.err.rfind(path + ":3:19: error: block 'k': unknown parameter 'gian'", 0), 0u)
+      << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/out/scope.csv"));  // nothing simulated
 }
 

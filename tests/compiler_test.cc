@@ -251,15 +251,18 @@ connections:
 // ---- bad input: each error located at what is wrong ----
 
 TEST(CompilerErrors, MalformedYaml) {
-  ExpectError("wiresim: 1\nblocks:\n  a: {type: Gain, gain: [1, 2}\n", "test.yaml:3", "malformed YAML");
+  ExpectError("wiresim: 1\nblocks:\n  a: {type: Gain, gain: [1, 2}\n", "test.yaml:3",
+              "malformed YAML");
 }
 
 TEST(CompilerErrors, UnknownTopLevelKey) {
-  ExpectError("wiresim: 1\nblocks: {}\nconnexions: []\n", "test.yaml:3:1", "unknown key 'connexions'");
+  ExpectError("wiresim: 1\nblocks: {}\nconnexions: []\n", "test.yaml:3:1",
+              "unknown key 'connexions'");
 }
 
 TEST(CompilerErrors, UnknownSimulationKey) {
-  ExpectError("wiresim: 1\nsimulation:\n  stop: 3\nblocks: {}\n", "test.yaml:3:3", "unknown key 'stop'");
+  ExpectError("wiresim: 1\nsimulation:\n  stop: 3\nblocks: {}\n", "test.yaml:3:3",
+              "unknown key 'stop'");
 }
 
 TEST(CompilerErrors, DuplicateKey) {
@@ -315,15 +318,17 @@ TEST(CompilerErrors, UnknownBlockInConnection) {
 }
 
 TEST(CompilerErrors, UnknownPortInConnection) {
-  ExpectError("wiresim: 1\nblocks:\n  k: {type: Gain, gain: 1}\n  c: {type: Constant, value: 1}\n"
-              "connections:\n  - c -> k.input\n",
-              "test.yaml:6:5", "has no input 'input' (inputs: in)");
+  ExpectError(
+      "wiresim: 1\nblocks:\n  k: {type: Gain, gain: 1}\n  c: {type: Constant, value: 1}\n"
+      "connections:\n  - c -> k.input\n",
+      "test.yaml:6:5", "has no input 'input' (inputs: in)");
 }
 
 TEST(CompilerErrors, InputFedTwice) {
-  ExpectError("wiresim: 1\nblocks:\n  k: {type: Gain, gain: 1}\n  c: {type: Constant, value: 1}\n"
-              "connections:\n  - c -> k\n  - c -> k.in\n",
-              "test.yaml:7:5", "is fed twice");
+  ExpectError(
+      "wiresim: 1\nblocks:\n  k: {type: Gain, gain: 1}\n  c: {type: Constant, value: 1}\n"
+      "connections:\n  - c -> k\n  - c -> k.in\n",
+      "test.yaml:7:5", "is fed twice");
 }
 
 TEST(CompilerErrors, UnconnectedInput) {
@@ -332,9 +337,10 @@ TEST(CompilerErrors, UnconnectedInput) {
 }
 
 TEST(CompilerErrors, WidthsThatDisagree) {
-  ExpectError("wiresim: 1\nblocks:\n  c: {type: Constant, value: [1, 2]}\n"
-              "  g: {type: Gain, gain: [[1, 2, 3]]}\nconnections:\n  - c -> g\n",
-              "test.yaml:4:3", "input has width 2");
+  ExpectError(
+      "wiresim: 1\nblocks:\n  c: {type: Constant, value: [1, 2]}\n"
+      "  g: {type: Gain, gain: [[1, 2, 3]]}\nconnections:\n  - c -> g\n",
+      "test.yaml:4:3", "input has width 2");
 }
 
 TEST(CompilerErrors, SubsystemThatIncludesItself) {
@@ -349,9 +355,10 @@ TEST(CompilerErrors, MissingFile) {
 }
 
 TEST(CompilerErrors, InvalidSampleTime) {
-  ExpectError("wiresim: 1\nblocks:\n  z: {type: UnitDelay, sample_time: -1}\n"
-              "  c: {type: Constant, value: 1}\nconnections:\n  - c -> z\n",
-              "test.yaml:3:37", "sample time");
+  ExpectError(
+      "wiresim: 1\nblocks:\n  z: {type: UnitDelay, sample_time: -1}\n"
+      "  c: {type: Constant, value: 1}\nconnections:\n  - c -> z\n",
+      "test.yaml:3:37", "sample time");
 }
 
 TEST(CompilerErrors, SubsystemOverrideOfUnknownParameter) {
@@ -360,9 +367,7 @@ TEST(CompilerErrors, SubsystemOverrideOfUnknownParameter) {
               "test.yaml:3:53", "has no parameter 'Q' (its parameters: K)", {{"sub.yaml", sub}});
 }
 
-TEST(CompilerErrors, MissingVersion) {
-  ExpectError("blocks: {}\n", "test.yaml:1:1", "wiresim: 1");
-}
+TEST(CompilerErrors, MissingVersion) { ExpectError("blocks: {}\n", "test.yaml:1:1", "wiresim: 1"); }
 
 TEST(CompilerSet, OverridesWorkspaceAndBlockParameters) {
   std::string yaml = R"(wiresim: 1

@@ -24,10 +24,12 @@ TEST(DocsTest, EveryCatalogueTypeOfTheSpecIsRegistered) {
   auto r = testing::RunCli("blocks");
   ASSERT_EQ(r.exit_status, 0) << r.err;
   for (const char* type :
-       {"Constant", "Step", "Ramp", "Sine", "Clock", "UniformNoise", "Gain", "Sum", "Product",
-        "Fcn", "Abs", "Sign", "Saturation", "Mux", "Demux", "Integrator", "TransferFcn",
-        "StateSpace", "PID", "PadeDelay", "TransportDelay", "ZeroOrderHold", "UnitDelay",
-        "Scope", "Terminator", "Stop", "Subsystem", "Inport", "Outport", "TWBMR", "SlidingMode"})
+       {"Constant",   "Step",      "Ramp",           "Sine",          "Clock",       "UniformNoise",
+        "Gain",       "Sum",       "Product",        "Fcn",           "Abs",         "Sign",
+        "Saturation", "Mux",       "Demux",          "Integrator",    "TransferFcn", "StateSpace",
+        "PID",        "PadeDelay", "TransportDelay", "ZeroOrderHold", "UnitDelay",   "Scope",
+        "Terminator", "Stop",      "Subsystem",      "Inport",        "Outport",     "TWBMR",
+        "SlidingMode"})
     EXPECT_NE(r.out.find(std::string("  ") + type + " "), std::string::npos) << type;
   auto one = testing::RunCli("blocks PID");
   EXPECT_EQ(one.exit_status, 0);

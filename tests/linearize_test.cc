@@ -22,7 +22,8 @@ void ExpectSig4(double actual, double expected, const std::string& what) {
 std::vector<double> Vec(const YAML::Node& n) { return n.as<std::vector<double>>(); }
 
 TEST(LinearizeCli, TwbmrPolesAndTransferFunctionsOfTheModelPage) {
-  auto r = RunCli("linearize '" + testing::SourceDir() + "/tests/diagrams/twbmr_linearize.yaml' --tf");
+  auto r =
+      RunCli("linearize '" + testing::SourceDir() + "/tests/diagrams/twbmr_linearize.yaml' --tf");
   ASSERT_EQ(r.exit_status, 0) << r.err;
   YAML::Node y = YAML::Load(r.out);
   // Open-loop poles: 0, -0.00783, -13.11356, +13.11166 rad/s.

@@ -78,7 +78,8 @@ ScopeData ReadCsv(const std::string& path) {
   while (std::getline(in, line)) {
     std::vector<double> row;
     std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) row.push_back(std::strtod(cell.c_str(), nullptr));
+    for (std::string cell; std::getline(ss, cell, ',');)
+      row.push_back(std::strtod(cell.c_str(), nullptr));
     data.rows.push_back(std::move(row));
   }
   return data;
@@ -149,9 +150,9 @@ CliResult RunCli(const std::string& args, const std::string& working_dir) {
   CliResult result;
   std::string dir = TempDir();
   std::string out_file = dir + "/stdout", err_file = dir + "/stderr";
-  std::string cmd = (working_dir.empty() ? "" : "cd '" + working_dir + "' && ") +
-                    std::string("'") + WIRESIM_BINARY + "' " + args + " >'" + out_file +
-                    "' 2>'" + err_file + "' </dev/null";
+  std::string cmd = (working_dir.empty() ? "" : "cd '" + working_dir + "' && ") + std::string("'") +
+                    WIRESIM_BINARY + "' " + args + " >'" + out_file + "' 2>'" + err_file +
+                    "' </dev/null";
   int status = std::system(cmd.c_str());
   result.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   std::ifstream o(out_file), e(err_file);

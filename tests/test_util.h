@@ -19,8 +19,8 @@ struct ScopeData {
 };
 
 struct RunResult {
-  int exit_status = 0;  // as the command line would return it: 0, 1 or 2
-  std::string error;    // the formatted error, if any
+  int exit_status = 0;                      // as the command line would return it: 0, 1 or 2
+  std::string error;                        // the formatted error, if any
   std::map<std::string, ScopeData> scopes;  // by block name ("scope", "plant.scope")
   long steps = 0, rhs_evaluations = 0, events = 0;
   double final_time = 0;

@@ -18,7 +18,8 @@ std::vector<std::string> PortNames(const CompiledDiagram& cd, const std::vector<
     const Block& block = *cd.flat.blocks[b].block;
     int width = inputs ? block.outputs()[0].width : block.inputs()[0].width;
     for (int k = 0; k < width; ++k)
-      names.push_back(cd.flat.blocks[b].name + (width > 1 ? "[" + std::to_string(k + 1) + "]" : ""));
+      names.push_back(cd.flat.blocks[b].name +
+                      (width > 1 ? "[" + std::to_string(k + 1) + "]" : ""));
   }
   return names;
 }
@@ -102,8 +103,9 @@ void AppendVector(std::ostringstream& out, const Eigen::VectorXd& v) {
 
 Linearization LinearizeDiagram(CompiledDiagram& cd) {
   if (!cd.rates.empty())
-    throw DiagramError(cd.settings().loc, "linearize handles continuous diagrams only; this one "
-                                          "has discrete blocks (sample times)");
+    throw DiagramError(cd.settings().loc,
+                       "linearize handles continuous diagrams only; this one "
+                       "has discrete blocks (sample times)");
   Linearization lin;
   lin.states = cd.StateNames();
   lin.inputs = PortNames(cd, cd.root_inports, true);
@@ -172,7 +174,8 @@ std::string LinearizationYaml(const Linearization& lin, bool with_tf) {
         TransferFunction tf = SsToTf(lin.A, lin.B, lin.C, lin.D, o, i);
         // Coefficients at the level of the differences' noise are zeros of the true function.
         double scale = tf.num.size() ? tf.num.cwiseAbs().maxCoeff() : 0;
-        tf.num = tf.num.unaryExpr([scale](double v) { return std::abs(v) <= 1e-8 * scale ? 0.0 : v; });
+        tf.num =
+            tf.num.unaryExpr([scale](double v) { return std::abs(v) <= 1e-8 * scale ? 0.0 : v; });
         out << "  - {output: \"" << lin.outputs[o] << "\", input: \"" << lin.inputs[i]
             << "\", num: ";
         AppendVector(out, tf.num);

@@ -20,8 +20,8 @@ int Linearize(const std::string& diagram, const std::vector<std::string>& sets, 
   } catch (const DiagramError& e) {
     return ReportDiagramError(e);
   } catch (const SimulationError& e) {
-    std::cerr << diagram << ": error: cannot evaluate the diagram at its initial state: "
-              << e.what() << "\n";
+    std::cerr << diagram
+              << ": error: cannot evaluate the diagram at its initial state: " << e.what() << "\n";
     return 1;
   }
 }

@@ -12,15 +12,24 @@ namespace {
 
 std::string KindName(ParamKind k) {
   switch (k) {
-    case ParamKind::kScalar: return "scalar";
-    case ParamKind::kInteger: return "integer";
-    case ParamKind::kBool: return "bool";
-    case ParamKind::kVector: return "vector";
-    case ParamKind::kMatrix: return "matrix";
-    case ParamKind::kNumeric: return "scalar, vector or matrix";
-    case ParamKind::kText: return "text";
-    case ParamKind::kNamesOrCount: return "list of names, or a count";
-    case ParamKind::kMapping: return "mapping";
+    case ParamKind::kScalar:
+      return "scalar";
+    case ParamKind::kInteger:
+      return "integer";
+    case ParamKind::kBool:
+      return "bool";
+    case ParamKind::kVector:
+      return "vector";
+    case ParamKind::kMatrix:
+      return "matrix";
+    case ParamKind::kNumeric:
+      return "scalar, vector or matrix";
+    case ParamKind::kText:
+      return "text";
+    case ParamKind::kNamesOrCount:
+      return "list of names, or a count";
+    case ParamKind::kMapping:
+      return "mapping";
   }
   return "?";
 }
@@ -68,7 +77,8 @@ void PrintDetail(const BlockTypeInfo& info) {
     std::cout << title << ":" << (list.empty() ? " none" : "") << "\n";
     for (const PortDoc& p : list)
       std::cout << "  " << p.name << "  width " << p.width
-                << (inputs ? "  feedthrough " + p.feedthrough : "") << "  " << p.description << "\n";
+                << (inputs ? "  feedthrough " + p.feedthrough : "") << "  " << p.description
+                << "\n";
   };
   ports("inputs", info.inputs, true);
   ports("outputs", info.outputs, false);
@@ -115,10 +125,11 @@ int Blocks(const std::string& type, bool markdown) {
       std::cout << family << ":\n";
     }
     size_t end = info->description.find(". ");
-    std::string first = end == std::string::npos ? info->description
-                                                 : info->description.substr(0, end + 1);
-    std::cout << "  " << info->name << std::string(info->name.size() < 16 ? 16 - info->name.size() : 1, ' ')
-              << first << "\n";
+    std::string first =
+        end == std::string::npos ? info->description : info->description.substr(0, end + 1);
+    std::cout << "  " << info->name
+              << std::string(info->name.size() < 16 ? 16 - info->name.size() : 1, ' ') << first
+              << "\n";
   }
   return 0;
 }

@@ -12,7 +12,8 @@ namespace wiresim::cli {
 namespace {
 
 std::unique_ptr<CompiledDiagram> CompileOrReport(const std::string& diagram,
-                                                 const std::vector<std::string>& sets, int* status) {
+                                                 const std::vector<std::string>& sets,
+                                                 int* status) {
   try {
     CompileOptions options;
     options.sets = sets;
@@ -41,10 +42,11 @@ std::string Widths(const CompiledDiagram& cd, int b) {
 void PrintBlockLine(const CompiledDiagram& cd, int b, int position, const std::string& note) {
   const FlatBlock& fb = cd.flat.blocks[b];
   const Block& block = *fb.block;
-  std::cout << "  " << position << ". " << fb.name << " (" << fb.type << ")  "
-            << Widths(cd, b) << "  " << cd.info[b].resolved.ToString();
+  std::cout << "  " << position << ". " << fb.name << " (" << fb.type << ")  " << Widths(cd, b)
+            << "  " << cd.info[b].resolved.ToString();
   if (block.num_states() > 0) std::cout << "  states " << block.num_states();
-  if (block.num_zero_crossings() > 0) std::cout << "  zero crossings " << block.num_zero_crossings();
+  if (block.num_zero_crossings() > 0)
+    std::cout << "  zero crossings " << block.num_zero_crossings();
   std::cout << note << "\n";
 }
 
@@ -88,13 +90,15 @@ int Graph(const std::string& diagram, const std::vector<std::string>& sets) {
   auto cd = CompileOrReport(diagram, sets, &status);
   if (!cd) return status;
   std::ostringstream dot;
-  dot << "digraph \"" << cd->flat.name << "\" {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
+  dot << "digraph \"" << cd->flat.name
+      << "\" {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
   // Blocks grouped by the subsystem that holds them.
   std::map<std::string, std::vector<int>> by_parent;
   for (size_t b = 0; b < cd->flat.blocks.size(); ++b) {
     const std::string& name = cd->flat.blocks[b].name;
     size_t dot_pos = name.rfind('.');
-    by_parent[dot_pos == std::string::npos ? "" : name.substr(0, dot_pos)].push_back(static_cast<int>(b));
+    by_parent[dot_pos == std::string::npos ? "" : name.substr(0, dot_pos)].push_back(
+        static_cast<int>(b));
   }
   int cluster = 0;
   for (const auto& [parent, blocks] : by_parent) {
@@ -108,8 +112,8 @@ int Graph(const std::string& diagram, const std::vector<std::string>& sets) {
       bool in_loop = false;
       for (const AlgebraicLoop& l : cd->loops)
         for (int m : l.order) in_loop = in_loop || m == b;
-      dot << indent << "\"" << fb.name << "\" [label=\"" << fb.name << "\\n" << fb.type << "\""
-          << (in_loop ? ", color=red" : "") << "];\n";
+      dot << indent << "\"" << fb.name << "\" [label=\"" << fb.name << "\\n"
+          << fb.type << "\"" << (in_loop ? ", color=red" : "") << "];\n";
     }
     if (!parent.empty()) dot << "  }\n";
   }

@@ -5,6 +5,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <new>
 
 #include "engine/compiler.h"
 #include "engine/simulator.h"
@@ -54,6 +55,7 @@ int Run(const RunArgs& args) {
   std::unique_ptr<Simulator> sim;
   std::unique_ptr<ProgressBar> bar;
   const bool show_bar = !args.quiet && isatty(STDERR_FILENO);
+  double last_time = 0;
   try {
     CompileOptions options;
     options.sets = args.sets;
@@ -70,18 +72,25 @@ int Run(const RunArgs& args) {
       s.abs_tol = *args.abs_tol;
     }
     if (args.solver && !ParseSolverName(*args.solver, &s.solver))
-      throw DiagramError(cli, "unknown solver '" + *args.solver + "' (known: bdf, adams, rk4, euler)");
+      throw DiagramError(cli,
+                         "unknown solver '" + *args.solver + "' (known: bdf, adams, rk4, euler)");
     ValidateSettings(s, args.stop_time ? cli : s.loc);
     RunOptions run;
     run.output_dir = args.output_dir;
     run.interrupt = &g_interrupt;
-    if (show_bar) {
-      bar = std::make_unique<ProgressBar>(s.start_time, s.stop_time);
-      run.progress = [&bar](double t) { bar->Update(t); };
-    }
+    if (show_bar) bar = std::make_unique<ProgressBar>(s.start_time, s.stop_time);
+    // The last time reached, for a failure that carries none (a write error mid-run).
+    run.progress = [&bar, &last_time](double t) {
+      last_time = t;
+      if (bar) bar->Update(t);
+    };
     sim = std::make_unique<Simulator>(*cd, run);
   } catch (const DiagramError& e) {
     return ReportDiagramError(e);
+  } catch (const std::bad_alloc&) {
+    // A diagram too big for memory that no limit caught: report it, do not abort.
+    std::cerr << args.diagram << ": error: out of memory while compiling the diagram\n";
+    return 2;
   }
 
   std::signal(SIGINT, OnSignal);
@@ -105,9 +114,11 @@ int Run(const RunArgs& args) {
   } catch (const std::exception& e) {
     status = 1;
     failure = e.what();
+    fail_time = last_time;
   }
   if (bar) bar->Clear();
-  double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (status != 0) {
     std::cerr << args.diagram << ": error: simulation failed at t = " << FormatDouble(fail_time)
               << ": " << failure << "\n";
