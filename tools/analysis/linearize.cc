@@ -17,9 +17,11 @@ std::vector<std::string> PortNames(const CompiledDiagram& cd, const std::vector<
   for (int b : blocks) {
     const Block& block = *cd.flat.blocks[b].block;
     int width = inputs ? block.outputs()[0].width : block.inputs()[0].width;
-    for (int k = 0; k < width; ++k)
-      names.push_back(cd.flat.blocks[b].name +
-                      (width > 1 ? "[" + std::to_string(k + 1) + "]" : ""));
+    for (int k = 0; k < width; ++k) {
+      std::string name = cd.flat.blocks[b].name;
+      if (width > 1) name.append("[").append(std::to_string(k + 1)).append("]");
+      names.push_back(std::move(name));
+    }
   }
   return names;
 }
