@@ -17,6 +17,8 @@ e.g. --x x_pid --theta theta_pid --va Va_pid --step 1. Printed (kv format, one l
             end or the run fell; for a zero step the band is 2 cm absolute
   overshoot max(x) - x_d,final (m), >= 0; undershoot: -min(x) (m, the initial backing)
   peak_theta max |theta| (rad);  peak_va  max |Va| (V) on the CSV's grid
+  peak_va_late  max |Va| from --kick seconds (0.05) after --step-time on: without the
+            PID's derivative kick at the step
   x_end theta_end  the last row
   tail_x tail_theta  max |x - x_d| and max |theta| over the last --tail seconds (2 s)
   ok        the "tolerates" criterion of docs/reproduction.md: upright, the run reached
@@ -42,12 +44,13 @@ def main():
     p.add_argument("--step-time", type=float, default=0.0)
     p.add_argument("--stop", type=float, default=None)
     p.add_argument("--tail", type=float, default=2.0)
+    p.add_argument("--kick", type=float, default=0.05)
     p.add_argument("--x-tol", type=float, default=0.05)
     p.add_argument("--theta-tol", type=float, default=0.05)
     p.add_argument("--format", choices=["kv", "md", "header"], default="kv")
     a = p.parse_args()
 
-    keys = ["end", "upright", "settle", "overshoot", "undershoot", "peak_theta", "peak_va",
+    keys = ["end", "upright", "settle", "overshoot", "undershoot", "peak_theta", "peak_va", "peak_va_late",
             "x_end", "theta_end", "tail_x", "tail_theta", "ok"]
     if a.format == "header":
         print("| " + " | ".join(keys) + " |")
@@ -97,6 +100,8 @@ def main():
         "overshoot": "%.4f" % overshoot, "undershoot": "%.4f" % undershoot,
         "peak_theta": "%.4f" % max(abs(v) for v in th),
         "peak_va": "%.1f" % max((abs(v) for v in va), default=float("nan")),
+        "peak_va_late": "%.1f" % max((abs(v) for ti, v in zip(t, va)
+                                      if ti >= a.step_time + a.kick), default=float("nan")),
         "x_end": "%.4f" % x[-1], "theta_end": "%.2e" % th[-1],
         "tail_x": "%.3g" % tail_x, "tail_theta": "%.3g" % tail_theta, "ok": str(ok),
     }
