@@ -400,7 +400,7 @@ class Flattener {
       throw DiagramError(
           c.loc, "cannot parse connection '" + c.text + "': expected 'SOURCE -> DEST[, DEST...]'");
     Endpoint src = ParseEndpoint(c.text.substr(0, arrow), c);
-    auto [src_block, src_port] = ResolveSource(src, local, prefix);
+    auto [src_block, src_port] = Resolve(src, local, prefix, /*is_source=*/true);
     std::string rest = c.text.substr(arrow + 2);
     size_t start = 0;
     while (true) {
@@ -410,7 +410,7 @@ class Flattener {
       if (Trim(piece).empty())
         throw DiagramError(c.loc, "cannot parse connection '" + c.text + "': an empty destination");
       Endpoint dst = ParseEndpoint(piece, c);
-      auto [dst_block, dst_port] = ResolveDest(dst, local, prefix);
+      auto [dst_block, dst_port] = Resolve(dst, local, prefix, /*is_source=*/false);
       out_->edges.push_back({src_block, src_port, dst_block, dst_port, c.loc});
       if (comma == std::string::npos) break;
       start = comma + 1;
@@ -436,48 +436,30 @@ class Flattener {
     return it->second;
   }
 
-  std::pair<int, int> ResolveSource(const Endpoint& e,
-                                    const std::map<std::string, LocalEntity>& local,
-                                    const std::string& prefix) {
+  // A connection's end as (flat block, port). A subsystem's port is its Inport's input or its
+  // Outport's output, port 0 either way.
+  std::pair<int, int> Resolve(const Endpoint& e, const std::map<std::string, LocalEntity>& local,
+                              const std::string& prefix, bool is_source) {
     const LocalEntity& entity = FindEntity(e, local, prefix);
     std::vector<std::string> names;
     if (entity.leaf >= 0) {
       const Block& b = *out_->blocks[entity.leaf].block;
-      for (const OutputPort& p : b.outputs()) names.push_back(p.name);
-      if (e.port.empty() && names.size() == 1) return {entity.leaf, 0};
-      if (!e.port.empty()) {
-        int j = b.FindOutput(e.port);
-        if (j >= 0) return {entity.leaf, j};
+      if (is_source) {
+        for (const OutputPort& p : b.outputs()) names.push_back(p.name);
+      } else {
+        for (const InputPort& p : b.inputs()) names.push_back(p.name);
       }
+      if (e.port.empty() && names.size() == 1) return {entity.leaf, 0};
+      for (size_t k = 0; k < names.size(); ++k)
+        if (!e.port.empty() && names[k] == e.port) return {entity.leaf, static_cast<int>(k)};
     } else {
-      for (const auto& [name, idx] : entity.ports.outputs) names.push_back(name);
-      if (e.port.empty() && names.size() == 1) return {entity.ports.outputs[0].second, 0};
-      for (const auto& [name, idx] : entity.ports.outputs)
+      const auto& ports = is_source ? entity.ports.outputs : entity.ports.inputs;
+      for (const auto& [name, idx] : ports) names.push_back(name);
+      if (e.port.empty() && names.size() == 1) return {ports[0].second, 0};
+      for (const auto& [name, idx] : ports)
         if (name == e.port) return {idx, 0};
     }
-    return PortError(e, entity, names, /*is_source=*/true, prefix);
-  }
-
-  std::pair<int, int> ResolveDest(const Endpoint& e,
-                                  const std::map<std::string, LocalEntity>& local,
-                                  const std::string& prefix) {
-    const LocalEntity& entity = FindEntity(e, local, prefix);
-    std::vector<std::string> names;
-    if (entity.leaf >= 0) {
-      const Block& b = *out_->blocks[entity.leaf].block;
-      for (const InputPort& p : b.inputs()) names.push_back(p.name);
-      if (e.port.empty() && names.size() == 1) return {entity.leaf, 0};
-      if (!e.port.empty()) {
-        int i = b.FindInput(e.port);
-        if (i >= 0) return {entity.leaf, i};
-      }
-    } else {
-      for (const auto& [name, idx] : entity.ports.inputs) names.push_back(name);
-      if (e.port.empty() && names.size() == 1) return {entity.ports.inputs[0].second, 0};
-      for (const auto& [name, idx] : entity.ports.inputs)
-        if (name == e.port) return {idx, 0};
-    }
-    return PortError(e, entity, names, /*is_source=*/false, prefix);
+    return PortError(e, entity, names, is_source, prefix);
   }
 
   [[noreturn]] std::pair<int, int> PortError(const Endpoint& e, const LocalEntity& entity,

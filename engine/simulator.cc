@@ -439,6 +439,7 @@ class Simulator::Impl {
         ProcessEvent(t);
       } else {
         x_ = x_new;
+        CheckProgress(t, t_target);
         t = t_target;
         if (is_event) {
           ProcessEvent(t);

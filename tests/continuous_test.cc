@@ -46,15 +46,7 @@ std::string Diagram(const std::string& blocks, const std::string& connections, d
 // the tests state.
 const char kTight[] = ", rel_tol: 1e-10, abs_tol: 1e-12";
 
-const ScopeData& Scope(const RunResult& r, const std::string& name = "scope") {
-  static const ScopeData kEmpty;
-  auto it = r.scopes.find(name);
-  if (it == r.scopes.end()) {
-    ADD_FAILURE() << "no CSV for scope '" << name << "' (error: " << r.error << ")";
-    return kEmpty;
-  }
-  return it->second;
-}
+using testing::Scope;
 
 // Compares column `name` with f(t) on every row; returns the largest error.
 template <class F>

@@ -16,15 +16,7 @@ using testing::RunResult;
 using testing::RunYaml;
 using testing::ScopeData;
 
-const ScopeData& Scope(const RunResult& r, const std::string& name = "scope") {
-  static const ScopeData kEmpty;
-  auto it = r.scopes.find(name);
-  if (it == r.scopes.end()) {
-    ADD_FAILURE() << "no CSV for scope '" << name << "' (error: " << r.error << ")";
-    return kEmpty;
-  }
-  return it->second;
-}
+using testing::Scope;
 
 // The grid times 0.05 + 0.1 k never fall on a hit of 0.3 or 0.5 (0.05 + 0.1k = 0.3m needs
 // 1 + 2k = 6m; = 0.5m needs 1 + 2k = 10m: odd against even), so each checked value lies

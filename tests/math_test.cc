@@ -27,15 +27,7 @@ std::string Diagram(const std::string& blocks, const std::string& connections,
          "simulation: {" + settings + "}\nblocks:\n" + blocks + "connections:\n" + connections;
 }
 
-const ScopeData& Scope(const RunResult& r, const std::string& name = "scope") {
-  static const ScopeData kEmpty;
-  auto it = r.scopes.find(name);
-  if (it == r.scopes.end()) {
-    ADD_FAILURE() << "no CSV for scope '" << name << "' (error: " << r.error << ")";
-    return kEmpty;
-  }
-  return it->second;
-}
+using testing::Scope;
 
 bool Contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;

@@ -30,15 +30,7 @@ std::string Diagram(const std::string& blocks, const std::string& connections, d
          blocks + "connections:\n" + connections;
 }
 
-const ScopeData& Scope(const RunResult& r, const std::string& name = "scope") {
-  static const ScopeData kEmpty;
-  auto it = r.scopes.find(name);
-  if (it == r.scopes.end()) {
-    ADD_FAILURE() << "no CSV for scope '" << name << "' (error: " << r.error << ")";
-    return kEmpty;
-  }
-  return it->second;
-}
+using testing::Scope;
 
 TEST(SourcesTest, ConstantScalarAndVector) {
   RunResult r = RunYaml(Diagram(R"(  a: {type: Constant, value: 2.5}

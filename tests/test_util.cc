@@ -68,6 +68,16 @@ double ScopeData::At(const std::string& name, double t) const {
   return v.empty() ? NAN : v[best];
 }
 
+const ScopeData& Scope(const RunResult& r, const std::string& name) {
+  static const ScopeData kEmpty;
+  auto it = r.scopes.find(name);
+  if (it == r.scopes.end()) {
+    ADD_FAILURE() << "no CSV for scope '" << name << "' (error: " << r.error << ")";
+    return kEmpty;
+  }
+  return it->second;
+}
+
 ScopeData ReadCsv(const std::string& path) {
   ScopeData data;
   std::ifstream in(path);

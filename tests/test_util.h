@@ -26,6 +26,9 @@ struct RunResult {
   double final_time = 0;
 };
 
+// The CSV of scope `name` in `r`; fails the current test (naming the run's error) if absent.
+const ScopeData& Scope(const RunResult& r, const std::string& name = "scope");
+
 // Writes `yaml` to a fresh temporary directory as `file_name`, together with `extra_files`
 // (name -> text, for subsystems), compiles and runs it in-process with `sets` applied
 // ("NAME=VALUE" or "BLOCK.PARAM=VALUE"), and reads back every Scope's CSV.
