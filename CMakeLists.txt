@@ -17,6 +17,16 @@ if(WIRESIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(WIRESIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WIRESIM_FUZZ needs clang (CXX=clang++-14)")
+  endif()
+  # Every library is instrumented for coverage and checked by ASan and UBSan; the fuzz target
+  # itself links libFuzzer's main (below).
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED)
@@ -76,4 +86,12 @@ if(WIRESIM_BUILD_BENCH)
       target_link_libraries(${name} PRIVATE wiresim_blocks wiresim_engine benchmark::benchmark)
     endforeach()
   endif()
+endif()
+
+if(WIRESIM_FUZZ)
+  # tools/fuzz/run_fuzz.sh builds and runs it; tools/fuzz/make_corpus.sh makes its seeds.
+  add_executable(diagram_fuzzer tools/fuzz/diagram_fuzzer.cc)
+  target_link_libraries(diagram_fuzzer PRIVATE wiresim_blocks wiresim_engine)
+  target_compile_definitions(diagram_fuzzer PRIVATE WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_options(diagram_fuzzer PRIVATE -fsanitize=fuzzer)
 endif()

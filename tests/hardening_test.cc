@@ -1,0 +1,497 @@
+// Hardening (issue 5): solver failures, signals, unwritable outputs and write errors keep every
+// complete row and exit with a clear message; hostile input stays bounded in time and memory;
+// runs are deterministic. docs/reliability.md lists each case with its test here.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "engine/compiler.h"
+#include "tests/test_util.h"
+
+namespace wiresim {
+namespace {
+
+using testing::CompileError;
+using testing::RunCli;
+using testing::TempDir;
+
+std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
+  std::string path = dir + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Every line of a CSV is complete: it ends with a newline and has the header's field count.
+// Returns the number of data rows.
+size_t ExpectCompleteRows(const std::string& path) {
+  std::string text = ReadAll(path);
+  EXPECT_FALSE(text.empty()) << path;
+  if (text.empty()) return 0;
+  EXPECT_EQ(text.back(), '\n') << "half-written last line in " << path;
+  std::stringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  const auto fields = std::count(line.begin(), line.end(), ',');
+  size_t rows = 0;
+  while (std::getline(in, line)) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), fields) << "row " << rows << ": " << line;
+    ++rows;
+  }
+  return rows;
+}
+
+double LastTime(const std::string& path) {
+  testing::ScopeData d = testing::ReadCsv(path);
+  return d.rows.empty() ? -1 : d.rows.back()[0];
+}
+
+// Runs a shell command line (for ulimit and trap) with the wiresim binary as $W.
+testing::CliResult Shell(const std::string& script) {
+  std::string dir = TempDir();
+  std::string cmd = "W='" + std::string(WIRESIM_BINARY) + "'; export W; sh -c '" + script + "' >" +
+                    dir + "/out 2>" + dir + "/err </dev/null";
+  int status = std::system(cmd.c_str());
+  testing::CliResult r;
+  r.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = ReadAll(dir + "/out");
+  r.err = ReadAll(dir + "/err");
+  return r;
+}
+
+// x' = x^2, x(0) = 1: x = 1/(1 - t) blows up at t = 1.
+constexpr const char* kBlowUp = R"(wiresim: 1
+simulation: {stop_time: 2, output_interval: 0.01, solver: SOLVER}
+blocks:
+  x: {type: Integrator, initial: 1}
+  sq: {type: Fcn, expr: u^2}
+  scope: {type: Scope, inputs: [x]}
+connections:
+  - x -> sq, scope.x
+  - sq -> x
+)";
+
+std::string WithSolver(const std::string& solver) {
+  std::string text = kBlowUp;
+  text.replace(text.find("SOLVER"), 6, solver);
+  return text;
+}
+
+// A long run: stop_time 1e6 with an output point every 1e-3 would take hours.
+constexpr const char* kLong = R"(wiresim: 1
+simulation: {stop_time: 1e6, output_interval: 1e-3, solver: rk4, step: 1e-3}
+blocks:
+  s: {type: Sine, frequency: 3}
+  x: {type: Integrator}
+  scope: {type: Scope, inputs: [s, x]}
+connections:
+  - s -> x, scope.s
+  - x -> scope.x
+)";
+
+// ---- solver failures ----
+
+class BlowUp : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BlowUp, ExitsOneWithTimeAndReasonAndKeepsTheRows) {
+  std::string dir = TempDir();
+  std::string path = Write(dir, "blowup.yaml", WithSolver(GetParam()));
+  auto r = RunCli("run -q '" + path + "' -o '" + dir + "/out'");
+  EXPECT_EQ(r.exit_status, 1) << r.err;
+  // The variable-step solvers stop short of the singularity at t = 1; the fixed-step ones, whose
+  // solution lags the true one, a little past it.
+  const bool fixed = GetParam() == "rk4" || GetParam() == "euler";
+  EXPECT_NE(r.err.find(fixed ? "simulation failed at t = 1.0" : "simulation failed at t = 0.99"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.err.find("blow-up") != std::string::npos ||
+              r.err.find("no longer finite") != std::string::npos ||
+              r.err.find("too many steps") != std::string::npos)
+      << r.err;
+  size_t rows = ExpectCompleteRows(dir + "/out/scope.csv");
+  EXPECT_GE(rows, 99u);  // t = 0, 0.01, ..., 0.98 at least
+  double last = LastTime(dir + "/out/scope.csv");
+  EXPECT_GT(last, 0.97);
+  EXPECT_LT(last, fixed ? 1.1 : 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Solvers, BlowUp, ::testing::Values("bdf", "adams", "rk4", "euler"));
+
+// ---- signals ----
+
+struct Spawned {
+  int status = 0;
+  std::string err;
+};
+
+// Starts `wiresim args...`, sends `sig` after `delay`, and waits for it.
+Spawned RunAndSignal(const std::vector<std::string>& args, int sig,
+                     std::chrono::milliseconds delay) {
+  std::string dir = TempDir();
+  std::string err_path = dir + "/stderr";
+  pid_t pid = fork();
+  if (pid == 0) {
+    int fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 2);
+    int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    std::vector<char*> argv{const_cast<char*>(WIRESIM_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(WIRESIM_BINARY, argv.data());
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(delay);
+  ::kill(pid, sig);
+  Spawned s;
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  s.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  s.err = ReadAll(err_path);
+  return s;
+}
+
+class Interrupt : public ::testing::TestWithParam<int> {};
+
+TEST_P(Interrupt, LongRunStopsWithCompleteRowsAndExit128PlusSignal) {
+  const int sig = GetParam();
+  std::string dir = TempDir();
+  std::string path = Write(dir, "long.yaml", kLong);
+  auto start = std::chrono::steady_clock::now();
+  Spawned s =
+      RunAndSignal({"run", "-q", path, "-o", dir + "/out"}, sig, std::chrono::milliseconds(500));
+  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_EQ(s.status, 128 + sig) << s.err;
+  EXPECT_NE(s.err.find("interrupted at t = "), std::string::npos) << s.err;
+  EXPECT_LT(seconds, 10) << "the run did not stop promptly";
+  size_t rows = ExpectCompleteRows(dir + "/out/scope.csv");
+  EXPECT_GT(rows, 10u);  // it had run for a while
+  EXPECT_LT(LastTime(dir + "/out/scope.csv"), 1e6);
+}
+
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM));
+
+// ---- output that cannot be written ----
+
+TEST(OutputErrors, DirectoryThatCannotBeCreatedIsReportedBeforeTheRun) {
+  std::string dir = TempDir();
+  // A blow-up diagram: had it run, the exit status would be 1.
+  std::string path = Write(dir, "blowup.yaml", WithSolver("bdf"));
+  Write(dir, "a_file", "not a directory\n");
+  auto r = RunCli("run '" + path + "' -o '" + dir + "/a_file/out'");
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot create output directory"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("simulat"), std::string::npos) << r.err;  // no summary, no failure
+}
+
+TEST(OutputErrors, ScopeFileThatIsADirectoryIsReportedBeforeTheRun) {
+  std::string dir = TempDir();
+  std::string path = Write(dir, "blowup.yaml", WithSolver("bdf"));
+  std::filesystem::create_directories(dir + "/out/scope.csv");
+  auto r = RunCli("run '" + path + "' -o '" + dir + "/out'");
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
+}
+
+TEST(OutputErrors, FullDeviceForTheHeaderIsReportedBeforeTheRun) {
+  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+  std::string dir = TempDir();
+  std::string path = Write(dir, "blowup.yaml", WithSolver("bdf"));
+  std::filesystem::create_directories(dir + "/out");
+  std::filesystem::create_symlink("/dev/full", dir + "/out/scope.csv");
+  auto r = RunCli("run '" + path + "' -o '" + dir + "/out'");
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+}
+
+TEST(OutputErrors, WriteErrorMidRunExitsOneAndKeepsWholeRows) {
+  // A file size limit (ulimit -f, with SIGXFSZ ignored so that write() fails with EFBIG).
+  std::string dir = TempDir();
+  std::string path = Write(dir, "long.yaml", kLong);
+  auto r =
+      Shell("trap \"\" XFSZ; ulimit -f 200; exec \"$W\" run -q " + path + " -o " + dir + "/out");
+  EXPECT_EQ(r.exit_status, 1) << r.err;
+  EXPECT_NE(r.err.find("cannot write '" + dir + "/out/scope.csv': File too large"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("at t = 0:"), std::string::npos) << "the time reached is reported" << r.err;
+  size_t rows = ExpectCompleteRows(dir + "/out/scope.csv");
+  EXPECT_GT(rows, 1000u);
+}
+
+// ---- hostile input ----
+
+// Generous bounds: the suite also runs under AddressSanitizer, several times slower.
+constexpr double kSeconds = 60;
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+std::string GainChain(int n) {
+  std::string s =
+      "wiresim: 1\nsimulation: {stop_time: 0.01, output_interval: 0.01}\nblocks:\n"
+      "  src: {type: Sine}\n";
+  for (int i = 0; i < n; ++i) s += "  g" + std::to_string(i) + ": {type: Gain, gain: 1}\n";
+  s += "  scope: {type: Scope, inputs: 1}\nconnections:\n";
+  // Wires listed backwards: each pass of a naive propagation moves one width one block.
+  s += "  - g" + std::to_string(n - 1) + " -> scope.in1\n";
+  for (int i = n - 1; i > 0; --i)
+    s += "  - g" + std::to_string(i - 1) + " -> g" + std::to_string(i) + "\n";
+  s += "  - src -> g0\n";
+  return s;
+}
+
+TEST(Hostile, HundredThousandBlocksRunInSeconds) {
+  auto start = std::chrono::steady_clock::now();
+  auto r = testing::RunYaml(GainChain(100000));
+  EXPECT_EQ(r.exit_status, 0) << r.error;
+  ASSERT_EQ(r.scopes.count("scope"), 1u);
+  EXPECT_EQ(r.scopes["scope"].rows.size(), 2u);
+  EXPECT_LT(Seconds(start), kSeconds);
+}
+
+TEST(Hostile, AlgebraicLoopThroughHundredThousandBlocksIsDescribedQuickly) {
+  const int n = 100000;
+  std::string s =
+      "wiresim: 1\nsimulation: {algebraic_loops: error}\nblocks:\n"
+      "  s: {type: Sum, signs: '++'}\n  c: {type: Constant, value: 1}\n";
+  for (int i = 0; i < n; ++i) s += "  g" + std::to_string(i) + ": {type: Gain, gain: 0.5}\n";
+  s += "connections:\n  - c -> s.in1\n  - s -> g0\n";
+  for (int i = 0; i + 1 < n; ++i)
+    s += "  - g" + std::to_string(i) + " -> g" + std::to_string(i + 1) + "\n";
+  s += "  - g" + std::to_string(n - 1) + " -> s.in2\n";
+  auto start = std::chrono::steady_clock::now();
+  std::string err = CompileError(s);
+  EXPECT_NE(err.find("algebraic loop through 100001 blocks"), std::string::npos)
+      << err.substr(0, 300);
+  EXPECT_LT(Seconds(start), kSeconds);
+  // With 'solve', so large a loop is refused rather than planned for hours.
+  s.replace(s.find("algebraic_loops: error"), 22, "algebraic_loops: solve");
+  err = CompileError(s);
+  EXPECT_NE(err.find("at most 10000 are solved"), std::string::npos) << err.substr(0, 300);
+}
+
+TEST(Hostile, TenMegabyteFile) {
+  std::string s =
+      "wiresim: 1\nsimulation: {stop_time: 0.01, output_interval: 0.01}\nblocks:\n"
+      "  c: {type: Constant, value: [";
+  for (int i = 0; i < 1600000; ++i) s += (i ? ", " : "") + std::to_string(i % 1000) + ".5";
+  s += "]}\n  k: {type: Gain, gain: 2}\n  t: {type: Terminator}\nconnections:\n  - c -> k\n"
+       "  - k -> t\n";
+  ASSERT_GT(s.size(), 10u << 20);
+  auto start = std::chrono::steady_clock::now();
+  auto r = testing::RunYaml(s);
+  EXPECT_EQ(r.exit_status, 0) << r.error;
+  EXPECT_LT(Seconds(start), kSeconds);
+}
+
+TEST(Hostile, NestingTenThousandDeepIsAnError) {
+  std::string seq = "wiresim: 1\nblocks:\n  c: {type: Constant, value: " + std::string(10000, '[') +
+                    "1" + std::string(10000, ']') + "}\n";
+  EXPECT_NE(CompileError(seq).find("YAML nested too deeply"), std::string::npos);
+  std::string map = "wiresim: 1\nblocks:\n  c: ";
+  for (int i = 0; i < 10000; ++i) map += "{a: ";
+  map += "1" + std::string(10000, '}') + "\n";
+  EXPECT_NE(CompileError(map).find("YAML nested too deeply"), std::string::npos);
+}
+
+TEST(Hostile, AliasBombIsAnError) {
+  std::string s = "wiresim: 1\nparameters:\n  a0: &a0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+  for (int i = 1; i < 10; ++i) {
+    s += "  a" + std::to_string(i) + ": &a" + std::to_string(i) + " [";
+    for (int k = 0; k < 10; ++k) s += (k ? ", *a" : "*a") + std::to_string(i - 1);
+    s += "]\n";
+  }
+  s += "blocks:\n  t: {type: Terminator}\n";
+  auto start = std::chrono::steady_clock::now();
+  EXPECT_NE(CompileError(s).find("YAML aliases expand to more than 1000000 nodes"),
+            std::string::npos);
+  EXPECT_LT(Seconds(start), kSeconds);
+}
+
+TEST(Hostile, AliasChainDeeperThanTheParserAllowsIsAnError) {
+  std::string s = "wiresim: 1\nparameters:\n  a0: &a0 [1]\n";
+  for (int i = 1; i < 5000; ++i)
+    s += "  a" + std::to_string(i) + ": &a" + std::to_string(i) + " [*a" + std::to_string(i - 1) +
+         "]\n";
+  s += "blocks:\n  t: {type: Terminator}\n";
+  EXPECT_NE(CompileError(s).find("YAML nested too deeply through aliases"), std::string::npos);
+}
+
+TEST(Hostile, SubsystemsNestedThousandDeep) {
+  std::string dir = TempDir();
+  const int depth = 1000;
+  for (int i = 0; i < depth; ++i) {
+    std::string inner =
+        i + 1 < depth ? "  k: {type: Subsystem, file: sub" + std::to_string(i + 1) + ".yaml}\n"
+                      : std::string("  k: {type: Gain, gain: 2}\n");
+    Write(dir, "sub" + std::to_string(i) + ".yaml",
+          "wiresim: 1\nblocks:\n  in: {type: Inport}\n" + inner +
+              "  out: {type: Outport}\nconnections:\n  - in -> k\n  - k -> out\n");
+  }
+  std::string top = Write(dir, "top.yaml",
+                          "wiresim: 1\nsimulation: {stop_time: 1, output_interval: 0.5}\nblocks:\n"
+                          "  c: {type: Constant, value: 1}\n  s: {type: Subsystem, file: "
+                          "sub0.yaml}\n  scope: {type: Scope, inputs: 1}\nconnections:\n"
+                          "  - c -> s\n  - s -> scope.in1\n");
+  auto r = RunCli("run -q '" + top + "' -o '" + dir + "/out'");
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  testing::ScopeData d = testing::ReadCsv(dir + "/out/scope.csv");
+  ASSERT_EQ(d.rows.size(), 3u);
+  EXPECT_EQ(d.rows[2][1], 2.0);
+}
+
+TEST(Hostile, MillionCharacterExpressionsAreShortErrors) {
+  std::string expr = "1" + std::string();
+  for (int i = 0; i < 499999; ++i) expr += "+1";
+  std::string err = CompileError("wiresim: 1\nparameters:\n  k: '" + expr +
+                                 "'\nblocks:\n  c: {type: Constant, value: k}\n"
+                                 "  t: {type: Terminator}\nconnections:\n  - c -> t\n");
+  EXPECT_NE(err.find("cannot parse expression"), std::string::npos) << err.substr(0, 300);
+  EXPECT_NE(err.find("(999999 characters)"), std::string::npos) << err.substr(0, 300);
+  EXPECT_LT(err.size(), 1000u);
+  std::string fcn = "u";
+  for (int i = 0; i < 499999; ++i) fcn += "+u";
+  err = CompileError(
+      "wiresim: 1\nblocks:\n  c: {type: Constant, value: 1}\n  f: {type: Fcn, "
+      "expr: '" +
+      fcn +
+      "'}\n  t: {type: Terminator}\nconnections:\n  - c -> f\n"
+      "  - f -> t\n");
+  EXPECT_NE(err.find("cannot parse"), std::string::npos) << err.substr(0, 300);
+  EXPECT_LT(err.size(), 1000u);
+}
+
+TEST(Hostile, NonFiniteParametersWhereTheyMakeNoSense) {
+  auto expect = [](const std::string& blocks, const std::string& needle,
+                   const std::string& sim = "") {
+    std::string err = CompileError("wiresim: 1\n" + sim + "blocks:\n" + blocks);
+    EXPECT_NE(err.find(needle), std::string::npos) << blocks << "\n" << err;
+  };
+  const std::string t = "  t: {type: Terminator}\nconnections:\n  - x -> t\n";
+  expect("  x: {type: Constant, value: .nan}\n" + t, "not a number (NaN)");
+  expect("  x: {type: Constant, value: .inf}\n" + t, "infinite");
+  expect("  x: {type: Constant, value: [1, -.inf]}\n" + t, "infinite");
+  expect("  x: {type: Sine, frequency: '1/0'}\n" + t, "infinite");
+  expect("  x: {type: Sine, amplitude: 'sqrt(-1)'}\n" + t, "NaN");
+  expect("  x: {type: Step, time: .nan}\n" + t, "NaN");
+  expect("  x: {type: Constant, value: 1}\n" + t, "stop_time", "simulation: {stop_time: .inf}\n");
+  expect("  x: {type: Constant, value: 1}\n" + t, "output_interval",
+         "simulation: {output_interval: .nan}\n");
+  expect("  x: {type: Constant, value: 1}\n" + t, "step", "simulation: {solver: rk4, step: 0}\n");
+  expect("  x: {type: UniformNoise, sample_time: .inf}\n" + t, "sample_time");
+}
+
+TEST(Hostile, WidthsAndCountsOfTenToTheNine) {
+  auto expect = [](const std::string& yaml, const std::string& needle) {
+    auto start = std::chrono::steady_clock::now();
+    std::string err = CompileError("wiresim: 1\nblocks:\n" + yaml);
+    EXPECT_NE(err.find(needle), std::string::npos) << yaml << "\n" << err;
+    EXPECT_LT(Seconds(start), 5) << yaml;
+  };
+  const std::string t = "  t: {type: Terminator}\nconnections:\n  - x -> t\n";
+  expect("  x: {type: Inport, width: 1e9}\n" + t, "between 1 and 1e8");
+  expect("  x: {type: UniformNoise, width: 1e9}\n" + t, "from 1 to 1e8");
+  expect("  x: {type: Scope, inputs: 1e9}\n", "count from 1 to 10000");
+  expect("  x: {type: Mux, inputs: 1e9}\n" + t, "from 1 to 10000");
+  expect("  x: {type: Sum, signs: '++', inputs: 1e9}\n" + t, "unknown parameter");
+  expect("  x: {type: Fcn, expr: u1, inputs: 1e9}\n" + t, "from 1 to 10000");
+  expect("  x: {type: Demux, outputs: 1e9}\n", "from 1 to 10000");
+  // Thirty inputs of width 1e8: a total past 2^31.
+  std::string mux = "  m: {type: Mux, inputs: 30}\n  t: {type: Terminator}\n";
+  for (int i = 0; i < 30; ++i) mux += "  i" + std::to_string(i) + ": {type: Inport, width: 1e8}\n";
+  mux += "connections:\n  - m -> t\n";
+  for (int i = 0; i < 30; ++i)
+    mux += "  - i" + std::to_string(i) + " -> m.in" + std::to_string(i + 1) + "\n";
+  expect(mux, "elements together (widths go from 1 to 1e8)");
+  // Ten signals of width 1e8: 8 GB in all.
+  std::string many;
+  for (int i = 0; i < 10; ++i)
+    many += "  i" + std::to_string(i) + ": {type: Inport, width: 1e8}\n  t" + std::to_string(i) +
+            ": {type: Terminator}\n";
+  many += "connections:\n";
+  for (int i = 0; i < 10; ++i)
+    many += "  - i" + std::to_string(i) + " -> t" + std::to_string(i) + "\n";
+  expect(many, "more than 1e8 elements");
+}
+
+TEST(Hostile, TooManyStatesForTheDenseSolversIsAClearFailure) {
+  std::string init;
+  for (int i = 0; i < 100000; ++i) init += (i ? ", 0" : "0");
+  std::string yaml =
+      "wiresim: 1\nsimulation: {stop_time: 1}\nblocks:\n"
+      "  c: {type: Constant, value: 1}\n  x: {type: Integrator, initial: [" +
+      init + "]}\n  t: {type: Terminator}\nconnections:\n  - c -> x\n  - x -> t\n";
+  std::string dir = TempDir();
+  std::string path = Write(dir, "states.yaml", yaml);
+  auto r = RunCli("run -q '" + path + "' -o '" + dir + "/out'");
+  EXPECT_EQ(r.exit_status, 1) << r.err;
+  EXPECT_NE(r.err.find("100000 states are too many for bdf and adams"), std::string::npos) << r.err;
+  // A fixed-step solver takes them.
+  r = RunCli("run -q '" + path + "' --solver rk4 --stop-time 0.01 -o '" + dir + "/out'");
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+}
+
+// ---- determinism ----
+
+TEST(Determinism, SameDiagramAndSeedsGiveByteIdenticalCsv) {
+  std::string dir = TempDir();
+  std::string path = Write(dir, "noise.yaml", R"(wiresim: 1
+simulation: {stop_time: 5, output_interval: 0.01}
+blocks:
+  n: {type: UniformNoise, minimum: -1, maximum: 1, sample_time: 0.05, seed: 42}
+  plant: {type: TransferFcn, num: [1], den: [1, 0.7, 2]}
+  sat: {type: Saturation, upper: 0.3, lower: -0.3}
+  scope: {type: Scope, inputs: [n, y, s]}
+connections:
+  - n -> plant, scope.n
+  - plant -> sat, scope.y
+  - sat -> scope.s
+)");
+  std::string first;
+  for (int run = 0; run < 3; ++run) {
+    std::string out = dir + "/out" + std::to_string(run);
+    auto r = RunCli("run -q '" + path + "' -o '" + out + "'");
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+    std::string csv = ReadAll(out + "/scope.csv");
+    ASSERT_GT(csv.size(), 1000u);
+    if (run == 0) {
+      first = csv;
+    } else {
+      EXPECT_EQ(csv, first) << "run " << run << " differs";
+    }
+  }
+  // A paper diagram with noise, twice.
+  std::string paper = testing::SourceDir() + "/diagrams/fig8_noise_pid.yaml";
+  std::string a, b;
+  for (int run = 0; run < 2; ++run) {
+    std::string out = dir + "/paper" + std::to_string(run);
+    auto r = RunCli("run -q '" + paper + "' -o '" + out + "'");
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+    std::string all;
+    for (const auto& e : std::filesystem::directory_iterator(out))
+      all += e.path().filename().string() + "\n" + ReadAll(e.path().string());
+    (run == 0 ? a : b) = all;
+  }
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+}
+
+}  // namespace
+}  // namespace wiresim
