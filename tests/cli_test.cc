@@ -156,3 +156,32 @@ TEST(CliRun, PaperDiagramRunsFromTheRepository) {
 
 }  // namespace
 }  // namespace wiresim
+
+namespace wiresim {
+namespace {
+
+// A diagram of each block family runs from the command line.
+TEST(CliExamples, EveryFamilyDiagramRuns) {
+  for (const char* name : {"sources", "math", "continuous", "discrete", "sinks", "spring"}) {
+    std::string dir = testing::TempDir();
+    auto r = RunCli("run '" + testing::SourceDir() + "/diagrams/examples/" + name + ".yaml' -o '" +
+                    dir + "' --quiet");
+    EXPECT_EQ(r.exit_status, 0) << name << ": " << r.err;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/scope.csv")) << name;
+  }
+  // The dropped ball stops at the ground: h = 2 - g t^2 / 2 = 0 at t = sqrt(4 / 9.81), located
+  // to 1e-9 s with tolerances that make the solution itself that accurate (the last row is the
+  // stop instant).
+  std::string dir = testing::TempDir();
+  ASSERT_EQ(RunCli("run '" + testing::SourceDir() + "/diagrams/examples/sinks.yaml' -o '" + dir +
+                   "' --quiet --rel-tol 1e-11 --abs-tol 1e-13")
+                .exit_status,
+            0);
+  testing::ScopeData s = testing::ReadCsv(dir + "/scope.csv");
+  ASSERT_FALSE(s.rows.empty());
+  EXPECT_NEAR(s.rows.back()[0], std::sqrt(4 / 9.81), 1e-9);
+  EXPECT_NEAR(s.rows.back()[1], 0, 1e-8);
+}
+
+}  // namespace
+}  // namespace wiresim
