@@ -181,7 +181,9 @@ class Flattener {
     }
     std::vector<BlockOverride> deeper;
     for (const BlockOverride& o : sets) {
-      if (o.path.find('.') == std::string::npos) {
+      const bool own_param = info->FindParam(o.path) != nullptr;
+      if (o.path.find('.') == std::string::npos &&
+          (own_param || entry.type != kSubsystemType)) {
         CheckParamName(*info, entry, o.path, o.loc);
         params.Set(YNode::Scalar(o.path, false, o.loc), o.value);
       } else if (entry.type == kSubsystemType) {
@@ -253,6 +255,12 @@ class Flattener {
     }
     for (const BlockOverride& o : deeper) {
       size_t dot = o.path.find('.');
+      if (dot == std::string::npos) {
+        // --set SUB.NAME=VALUE: a parameter of the subsystem's workspace, read as YAML and
+        // evaluated there, over the names before it (as --set NAME=VALUE at the top level).
+        child.params[o.path] = {o.value, nullptr, o.loc};
+        continue;
+      }
       child.blocks[o.path.substr(0, dot)].push_back({o.path.substr(dot + 1), o.value, o.loc});
     }
     include_stack_.push_back(canonical);

@@ -369,6 +369,41 @@ TEST(CompilerErrors, SubsystemOverrideOfUnknownParameter) {
 
 TEST(CompilerErrors, MissingVersion) { ExpectError("blocks: {}\n", "test.yaml:1:1", "wiresim: 1"); }
 
+TEST(CompilerSet, OverridesASubsystemsWorkspaceParameter) {
+  std::string sub = R"(wiresim: 1
+parameters:
+  K: 2
+  K2: K * 10
+blocks:
+  u: {type: Inport}
+  g: {type: Gain, gain: K2}
+  y: {type: Outport}
+connections:
+  - u -> g
+  - g -> y
+)";
+  std::string top = R"(wiresim: 1
+simulation: {stop_time: 1, output_interval: 1}
+blocks:
+  c: {type: Constant, value: 1}
+  s: {type: Subsystem, file: sub.yaml, parameters: {K: 3}}
+  scope: {type: Scope, inputs: [y]}
+connections:
+  - c -> s.u
+  - s -> scope.y
+)";
+  // --set s.K beats the parent's override; K2 is re-evaluated from it inside the subsystem.
+  auto r = testing::RunYaml(top, {"s.K=5"}, {{"sub.yaml", sub}});
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  EXPECT_EQ(r.scopes["scope"].At("y", 0), 50);
+  auto inner = testing::RunYaml(top, {"s.g.gain=7"}, {{"sub.yaml", sub}});
+  ASSERT_EQ(inner.exit_status, 0) << inner.error;
+  EXPECT_EQ(inner.scopes["scope"].At("y", 0), 7);
+  auto bad = testing::RunYaml(top, {"s.Q=1"}, {{"sub.yaml", sub}});
+  EXPECT_EQ(bad.exit_status, 2);
+  EXPECT_NE(bad.error.find("has no parameter 'Q'"), std::string::npos) << bad.error;
+}
+
 TEST(CompilerSet, OverridesWorkspaceAndBlockParameters) {
   std::string yaml = R"(wiresim: 1
 parameters:
