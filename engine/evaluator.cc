@@ -188,31 +188,24 @@ void Evaluator::ScatterUnknowns(const AlgebraicLoop& loop, const Eigen::VectorXd
   }
 }
 
-void Evaluator::LoopResidual(const AlgebraicLoop& loop, const Eigen::VectorXd& z, bool major,
+void Evaluator::LoopResidual(const AlgebraicLoop& loop, const Eigen::VectorXd& z,
                              Eigen::VectorXd* r) {
   ScatterUnknowns(loop, z);
-  bool ignored = false;
-  for (int b : loop.order) {
-    if (major) {
-      EvaluateBlock(b, true, &ignored);
-    } else {
-      cd_.flat.blocks[b].block->CalcOutputs(contexts_[b]);
-    }
-  }
+  for (int b : loop.order) cd_.flat.blocks[b].block->CalcOutputs(contexts_[b]);
   GatherUnknowns(loop, r);
   *r -= z;
 }
 
-void Evaluator::UpdateJacobian(const AlgebraicLoop& loop, LoopWork& w, bool major) {
+void Evaluator::UpdateJacobian(const AlgebraicLoop& loop, LoopWork& w) {
   const int n = loop.size;
   w.jacobian.resize(n, n);
   Eigen::VectorXd r0(n), r1(n);
-  LoopResidual(loop, w.z, major, &r0);
+  LoopResidual(loop, w.z, &r0);
   for (int j = 0; j < n; ++j) {
     double h = 1e-7 * std::max(1.0, std::abs(w.z(j)));
     Eigen::VectorXd zp = w.z;
     zp(j) += h;
-    LoopResidual(loop, zp, major, &r1);
+    LoopResidual(loop, zp, &r1);
     w.jacobian.col(j) = (r1 - r0) / h;
   }
   w.lu.compute(w.jacobian);
@@ -224,18 +217,16 @@ void Evaluator::SolveLoop(int loop_index, bool major, bool* modes_changed) {
   LoopWork& w = loop_work_[loop_index];
   GatherUnknowns(loop, &w.z);  // warm start: the last solution
   if (major) {
-    // Modes first, with the guessed values; then solve with modes frozen.
-    bool ignored = false;
+    // Modes first, with the last solution; then solve with modes frozen.
     for (int b : loop.order)
       if (cd_.flat.blocks[b].block->UpdateModes(contexts_[b])) *modes_changed = true;
-    (void)ignored;
   }
   // Newton's method with a finite-difference Jacobian, kept between calls while it converges
   // (a linear loop converges in one step and never needs a new one).
   const double tol = 1e-12;
   double previous_norm = kInfinity;
   for (int iter = 0; iter < 100; ++iter) {
-    LoopResidual(loop, w.z, false, &w.r);
+    LoopResidual(loop, w.z, &w.r);
     ++loop_iterations_;
     const double scale = 1.0 + w.z.lpNorm<Eigen::Infinity>();
     const double norm = w.r.lpNorm<Eigen::Infinity>();
@@ -247,7 +238,7 @@ void Evaluator::SolveLoop(int loop_index, bool major, bool* modes_changed) {
       return;
     }
     // A kept Jacobian that no longer gives fast convergence is renewed at the current point.
-    if (!w.have_jacobian || norm > 0.25 * previous_norm) UpdateJacobian(loop, w, false);
+    if (!w.have_jacobian || norm > 0.25 * previous_norm) UpdateJacobian(loop, w);
     previous_norm = norm;
     w.z -= w.lu.solve(w.r);
   }

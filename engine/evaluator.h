@@ -64,17 +64,15 @@ class Evaluator {
   void GatherUnknowns(const AlgebraicLoop& loop, Eigen::VectorXd* z) const;
   void ScatterUnknowns(const AlgebraicLoop& loop, const Eigen::VectorXd& z);
   // r = F(z) - z: evaluates the loop's blocks with the unknowns set to z.
-  void LoopResidual(const AlgebraicLoop& loop, const Eigen::VectorXd& z, bool major,
-                    Eigen::VectorXd* r);
-  void UpdateJacobian(const AlgebraicLoop& loop, LoopWork& w, bool major);
+  void LoopResidual(const AlgebraicLoop& loop, const Eigen::VectorXd& z, Eigen::VectorXd* r);
+  void UpdateJacobian(const AlgebraicLoop& loop, LoopWork& w);
 
   CompiledDiagram& cd_;
   RunState run_;
   std::vector<double> signals_;
   std::vector<Context> contexts_;
   std::vector<LoopWork> loop_work_;
-  std::vector<int> evaluated_blocks_;  // the schedule without constant blocks
-  std::vector<int> derivative_blocks_, zc_blocks_, discrete_blocks_, step_hook_blocks_;
+  std::vector<int> derivative_blocks_, zc_blocks_, discrete_blocks_;
   long loop_iterations_ = 0;
 };
 
