@@ -350,7 +350,10 @@ TEST(Hostile, SubsystemsNestedThousandDeep) {
                           "  c: {type: Constant, value: 1}\n  s: {type: Subsystem, file: "
                           "sub0.yaml}\n  scope: {type: Scope, inputs: 1}\nconnections:\n"
                           "  - c -> s\n  - s -> scope.in1\n");
-  auto r = RunCli("run -q '" + top + "' -o '" + dir + "/out'");
+  // Flattening recurses once per level: 2,000 levels fit the default 8 MB stack of a Release
+  // build, but AddressSanitizer's redzones make each frame several times larger, so the stack
+  // is raised to 64 MB for the sanitized build of this test (build-asan).
+  auto r = Shell("ulimit -s 65536 2>/dev/null; exec \"$W\" run -q " + top + " -o " + dir + "/out");
   EXPECT_EQ(r.exit_status, 0) << r.err;
   testing::ScopeData d = testing::ReadCsv(dir + "/out/scope.csv");
   ASSERT_EQ(d.rows.size(), 3u);
