@@ -59,7 +59,6 @@ class CvodeIntegrator {
   SUNLinearSolver ls_ = nullptr;
   void* mem_ = nullptr;
   bool initialized_ = false;
-  double max_step_ = 0;
   long steps_total_ = 0, rhs_total_ = 0;
 };
 
