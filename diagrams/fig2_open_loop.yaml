@@ -21,8 +21,9 @@ parameters:
   R: 3
   g: 9.8
   theta0: 0.05    # rad, the initial tilt from upright
-  # Equation (3). alpha and beta as the paper defines them; A(4,2) with r*beta (the paper
-  # prints R*beta, a misprint: twbmr-model.md). Expected: alpha = 0.0055002,
+  # Equation (3). alpha and beta as the paper defines them; A(4,2) corrected twice: r*beta
+  # where the paper prints R*beta (twbmr-model.md), and r^2 in the denominator where it prints
+  # r (docs/reproduction.md, equation (3)). Expected: alpha = 0.0055002,
   # beta = 1.2199884, A(2,3) = 11.148054, A(4,3) = 171.94055, B = [0, 0.0815334, 0, 0.2456464].
   beta: 2*Mw + 2*Iw/r^2 + Mp
   alpha: Ip*beta + 2*Mp*l^2*(Mw + Iw/r^2)
