@@ -215,8 +215,8 @@ connections:
   EXPECT_EQ(cd->num_states, 3);
 }
 
-TEST(CompilerSubsystems, FlattenWithPrefixesAndScopedOverrides) {
-  std::string sub = R"(wiresim: 1
+// A subsystem whose gain K2 is derived from its parameter K: overrides of K must reach K2.
+const char kGainSubsystem[] = R"(wiresim: 1
 parameters:
   K: 2
   K2: K * 10
@@ -228,6 +228,9 @@ connections:
   - u -> g
   - g -> y
 )";
+
+TEST(CompilerSubsystems, FlattenWithPrefixesAndScopedOverrides) {
+  const std::string sub = kGainSubsystem;
   auto r = testing::RunYaml(R"(wiresim: 1
 parameters:
   a: 3
@@ -370,18 +373,7 @@ TEST(CompilerErrors, SubsystemOverrideOfUnknownParameter) {
 TEST(CompilerErrors, MissingVersion) { ExpectError("blocks: {}\n", "test.yaml:1:1", "wiresim: 1"); }
 
 TEST(CompilerSet, OverridesASubsystemsWorkspaceParameter) {
-  std::string sub = R"(wiresim: 1
-parameters:
-  K: 2
-  K2: K * 10
-blocks:
-  u: {type: Inport}
-  g: {type: Gain, gain: K2}
-  y: {type: Outport}
-connections:
-  - u -> g
-  - g -> y
-)";
+  const std::string sub = kGainSubsystem;
   std::string top = R"(wiresim: 1
 simulation: {stop_time: 1, output_interval: 1}
 blocks:
