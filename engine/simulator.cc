@@ -93,6 +93,7 @@ class Simulator::Impl {
   void RecordGrid(double t_grid) {
     if (recorder_) recorder_->Record(ev_, t_grid, next_grid_, false);
     ++next_grid_;
+    steps_since_output_ = 0;
   }
 
   // Grid points strictly before `t_end` (less the tolerance when `t_end` is an event, whose
@@ -298,6 +299,13 @@ class Simulator::Impl {
         if (callback_error_) std::rethrow_exception(callback_error_);
         std::copy(cvode.state(), cvode.state() + n_, x_.begin());
         CheckProgress(t, tret);
+        // CVODE's own step limit counts steps per call, and one-step mode makes every call one
+        // step: count them between output times here, as CVODE would in normal mode.
+        if (++steps_since_output_ > kMaxStepsPerOutput)
+          throw SimulationError(tret, "CVODE gave up with CV_TOO_MUCH_WORK: more than " +
+                                          std::to_string(kMaxStepsPerOutput) +
+                                          " steps without reaching the next output time (a "
+                                          "stiff problem for this solver, or a blow-up?)");
         t = tret;
         if (is_root) {
           cvode.RootDirections(dirs_.data());
@@ -476,6 +484,8 @@ class Simulator::Impl {
   double last_crossing_ = -kInfinity;
   int consecutive_crossings_ = 0;
   int stalled_steps_ = 0;
+  static constexpr long kMaxStepsPerOutput = 100000;  // CVodeSetMaxNumSteps in normal mode
+  long steps_since_output_ = 0;
   std::exception_ptr callback_error_;
 };
 

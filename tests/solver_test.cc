@@ -275,6 +275,28 @@ connections:
   EXPECT_NEAR(x[50], 1 / (1 - t[50]), 1e-4);
 }
 
+TEST(SolverFailure, TooMuchWorkBetweenOutputTimesExits1) {
+  // x'' = -1e8 x (1.6e3 periods a second) at rel_tol 1e-10 with Adams takes far more than
+  // 100000 steps before the only output time after the start: CVODE's CV_TOO_MUCH_WORK.
+  auto r = RunYaml(R"(wiresim: 1
+simulation: {stop_time: 1, output_interval: 1, solver: adams, rel_tol: 1e-10, abs_tol: 1e-12}
+blocks:
+  x: {type: Integrator, initial: 1}
+  v: {type: Integrator, initial: 0}
+  k: {type: Gain, gain: -1e8}
+  scope: {type: Scope, inputs: [x]}
+connections:
+  - v -> x
+  - x -> k, scope.x
+  - k -> v
+)");
+  EXPECT_EQ(r.exit_status, 1);
+  EXPECT_NE(r.error.find("CV_TOO_MUCH_WORK"), std::string::npos) << r.error;
+  EXPECT_GT(r.final_time, 0);
+  EXPECT_LT(r.final_time, 1);
+  EXPECT_EQ(r.scopes["scope"].rows.size(), 1u);  // the row at t = 0 is kept
+}
+
 TEST(SolverFailure, ChatteringHitsTheConsecutiveZeroCrossingGuard) {
   // x' = -sign(x) reaches 0 at t = 0.5 and then chatters: the guard ends the run there.
   auto r = RunYaml(R"(wiresim: 1
