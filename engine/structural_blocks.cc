@@ -8,11 +8,20 @@ namespace wiresim {
 
 namespace {
 
+// Copies its one input to its one output: what Inport and Outport do at run time.
+class PassThrough : public Block {
+ public:
+  void CalcOutputs(Context& ctx) override {
+    auto u = ctx.input(0);
+    std::copy(u.begin(), u.end(), ctx.output(0).begin());
+  }
+};
+
 // Inport: a pass-through whose input is the subsystem's port, fed from the parent diagram.
 //   (parent) -> [in] Inport [out] -> (inside)
 // At the top level its input is unconnected and reads 0, or the operating point's input value
 // under `wiresim linearize`.
-class InportBlock : public Block {
+class InportBlock : public PassThrough {
  public:
   explicit InportBlock(const BlockParams& p) {
     int width = kInheritedWidth;
@@ -30,22 +39,14 @@ class InportBlock : public Block {
     }
     DeclareOutput("out", width);
   }
-  void CalcOutputs(Context& ctx) override {
-    auto u = ctx.input(0);
-    std::copy(u.begin(), u.end(), ctx.output(0).begin());
-  }
 };
 
 // Outport: a pass-through whose output is the subsystem's port, read by the parent diagram.
-class OutportBlock : public Block {
+class OutportBlock : public PassThrough {
  public:
   explicit OutportBlock(const BlockParams&) {
     DeclareInput("in");
     DeclareOutput("out");
-  }
-  void CalcOutputs(Context& ctx) override {
-    auto u = ctx.input(0);
-    std::copy(u.begin(), u.end(), ctx.output(0).begin());
   }
 };
 

@@ -110,9 +110,9 @@ connections:
   EXPECT_EQ(cd->loops.size(), 0u);
 }
 
-TEST(CompilerLoops, DirectFeedthroughCycleIsFoundAndPlanned) {
-  auto cd = Compile(R"(wiresim: 1
-blocks:
+// sum = 1 - 0.5 * sum: a loop through two direct-feedthrough blocks (with the error policy,
+// `sum` is on line 5).
+const std::string kSumGainBlocks = R"(blocks:
   c: {type: Constant, value: 1}
   sum: {type: Sum, signs: "+-"}
   k: {type: Gain, gain: 0.5}
@@ -120,36 +120,21 @@ connections:
   - c -> sum.in1
   - sum -> k
   - k -> sum.in2
-)");
+)";
+const std::string kSumGainLoop = "wiresim: 1\n" + kSumGainBlocks;
+const std::string kSumGainLoopAsError =
+    "wiresim: 1\nsimulation: {algebraic_loops: error}\n" + kSumGainBlocks;
+
+TEST(CompilerLoops, DirectFeedthroughCycleIsFoundAndPlanned) {
+  auto cd = Compile(kSumGainLoop);
   ASSERT_EQ(cd->loops.size(), 1u);
   EXPECT_EQ(cd->loops[0].order.size(), 2u);
   EXPECT_EQ(cd->loops[0].size, 1);  // one scalar unknown tears the loop
 }
 
 TEST(CompilerLoops, ErrorPolicyNamesTheBlocksOfTheLoop) {
-  ExpectError(R"(wiresim: 1
-simulation: {algebraic_loops: error}
-blocks:
-  c: {type: Constant, value: 1}
-  sum: {type: Sum, signs: "+-"}
-  k: {type: Gain, gain: 0.5}
-connections:
-  - c -> sum.in1
-  - sum -> k
-  - k -> sum.in2
-)",
-              "test.yaml:5:3", "algebraic loop");
-  std::string err = CompileError(R"(wiresim: 1
-simulation: {algebraic_loops: error}
-blocks:
-  c: {type: Constant, value: 1}
-  sum: {type: Sum, signs: "+-"}
-  k: {type: Gain, gain: 0.5}
-connections:
-  - c -> sum.in1
-  - sum -> k
-  - k -> sum.in2
-)");
+  ExpectError(kSumGainLoopAsError, "test.yaml:5:3", "algebraic loop");
+  std::string err = CompileError(kSumGainLoopAsError);
   EXPECT_NE(err.find("sum.out -> k.in"), std::string::npos) << err;
   EXPECT_NE(err.find("k.out -> sum.in2"), std::string::npos) << err;
 }
