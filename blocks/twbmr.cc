@@ -2,7 +2,7 @@
 // robot"): TWBMR, the nonlinear two-wheeled balancing robot, and SlidingMode, u = ueq -
 // gain*sgn(s).
 //
-// The model is the coupled pair of /work/shared/spec/twbmr-model.md, equations (1)-(2) of
+// The model is the coupled pair of docs/twbmr-model.md, equations (1)-(2) of
 // Abougarair and Elmolih (2020) rewritten for theta = the tilt from upright (the paper's
 // theta_p - pi):
 //

@@ -1,6 +1,6 @@
 // Tests of the analysis numerics (tools/analysis/): the Riccati solver and LQR against closed
 // forms, characteristic polynomials and transfer functions against hand-derived cases, and the
-// TWBMR model and PID-LQR design against the numbers of /work/shared/spec/twbmr-model.md.
+// TWBMR model and PID-LQR design against the numbers of docs/twbmr-model.md.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,5 @@
 // The linearised two-wheeled balancing mobile robot: equation (3) of the paper, from its
-// physical parameters (docs: /work/shared/spec/twbmr-model.md, "Linearization").
+// physical parameters (docs: docs/twbmr-model.md, "Linearization").
 #pragma once
 
 #include <Eigen/Dense>

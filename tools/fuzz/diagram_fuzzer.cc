@@ -36,8 +36,9 @@ void CopyDiagrams(const std::filesystem::path& from) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
-  char tmpl[] = "/tmp/wiresim-fuzz-XXXXXX";
-  if (mkdtemp(tmpl) == nullptr) std::abort();
+  // In the system's temporary directory ($TMPDIR honoured), removed at exit.
+  std::string tmpl = (std::filesystem::temp_directory_path() / "wiresim-fuzz-XXXXXX").string();
+  if (mkdtemp(tmpl.data()) == nullptr) std::abort();
   g_dir = tmpl;
   CopyDiagrams(std::filesystem::path(WIRESIM_SOURCE_DIR) / "diagrams");
   g_path = g_dir + "/input.yaml";
