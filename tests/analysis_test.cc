@@ -3,6 +3,7 @@
 // TWBMR model and PID-LQR design against the numbers of docs/twbmr-model.md.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <random>
@@ -138,6 +139,49 @@ TEST(RiccatiTest, RandomSystemResidual) {
     EXPECT_LT(CareRelativeResidual(As, Bs, Qs, R, Ps), 1e-9) << "scaled trial " << trial;
     EXPECT_LT((Tinv * Ps * Tinv - lqr.P).norm(), 1e-6 * lqr.P.norm()) << "scaled trial " << trial;
   }
+}
+
+// A'P + PA - P B R^-1 B' P + Q in long double, written out term by term: a check independent of
+// CareRelativeResidual, relative to the largest term. Eigen's long double products accumulate
+// in 64-bit mantissas, so the check itself contributes ~1e-19.
+long double LongDoubleCareResidual(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
+                                   const Eigen::MatrixXd& Q, const Eigen::MatrixXd& R,
+                                   const Eigen::MatrixXd& P) {
+  using ML = Eigen::Matrix<long double, Eigen::Dynamic, Eigen::Dynamic>;
+  const ML a = A.cast<long double>(), b = B.cast<long double>(), q = Q.cast<long double>();
+  const ML p = P.cast<long double>();
+  const ML rinv = R.cast<long double>().inverse();
+  const ML atp = a.transpose() * p, pa = p * a, pgp = p * b * rinv * b.transpose() * p;
+  const long double size = std::max({atp.norm(), pa.norm(), pgp.norm(), q.norm()});
+  return (atp + pa - pgp + q).norm() / size;
+}
+
+// P comes out exactly symmetric (bit for bit: P(i,j) == P(j,i)), and solves the equation to
+// 1e-10 relative by the long double check. The symmetrisation once ran in place through an
+// Eigen aliasing expression, which left P(i,j) = 3/4 P_ij + 1/4 P_ji above the diagonal.
+TEST(RiccatiTest, SolutionIsExactlySymmetric) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  auto random = [&](int rows, int cols) {
+    Eigen::MatrixXd m(rows, cols);
+    for (int i = 0; i < rows; ++i)
+      for (int j = 0; j < cols; ++j) m(i, j) = normal(rng);
+    return m;
+  };
+  int asymmetric = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    const int n = 3 + trial % 6, m = 1 + trial % 2;
+    const Eigen::MatrixXd A = random(n, n), B = random(n, m), Mq = random(n, n);
+    const Eigen::MatrixXd Q = Mq.transpose() * Mq + 0.1 * Eigen::MatrixXd::Identity(n, n);
+    const Eigen::MatrixXd R = Eigen::MatrixXd::Identity(m, m);
+    const Eigen::MatrixXd P = SolveCare(A, B, Q, R);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < i; ++j) asymmetric += P(i, j) != P(j, i);
+    // A backward-stable solve leaves 1e-16 ... 1e-11 on these (unshifted, some nearly
+    // unstabilizable) systems.
+    EXPECT_LT(LongDoubleCareResidual(A, B, Q, R, P), 1e-10L) << "trial " << trial;
+  }
+  EXPECT_EQ(asymmetric, 0);
 }
 
 // An unstable mode that the input cannot reach: no stabilizing solution (U11 singular).
@@ -472,13 +516,24 @@ TEST(LqrPidTest, ReportYaml) {
   EXPECT_EQ(y["weights"]["Q_diagonal"].size(), 5u);
   EXPECT_DOUBLE_EQ(y["weights"]["R"].as<double>(), o.r);
   ASSERT_EQ(y["K"].size(), 5u);
-  // Printed with 10 significant digits.
-  EXPECT_REL(y["pid"]["Kpx"].as<double>(), d.gains.Kpx, 1e-9);
-  EXPECT_REL(y["pid"]["Kix"].as<double>(), d.gains.Kix, 1e-9);
-  EXPECT_REL(y["pid"]["Kdx"].as<double>(), d.gains.Kdx, 1e-9);
-  EXPECT_REL(y["pid"]["Kp_theta"].as<double>(), d.gains.Kp_theta, 1e-9);
+  // Printed with 17 significant digits: every number reads back as the same double.
+  EXPECT_EQ(y["pid"]["Kpx"].as<double>(), d.gains.Kpx);
+  EXPECT_EQ(y["pid"]["Kix"].as<double>(), d.gains.Kix);
+  EXPECT_EQ(y["pid"]["Kdx"].as<double>(), d.gains.Kdx);
+  EXPECT_EQ(y["pid"]["Kp_theta"].as<double>(), d.gains.Kp_theta);
   EXPECT_EQ(y["pid"]["Ki_theta"].as<double>(), 0.0);
-  EXPECT_REL(y["pid"]["Kd_theta"].as<double>(), d.gains.Kd_theta, 1e-9);
+  EXPECT_EQ(y["pid"]["Kd_theta"].as<double>(), d.gains.Kd_theta);
+  // P, row by row, symmetric as printed, and K = R^-1 B' P from the printed P.
+  ASSERT_EQ(y["P"].size(), 5u);
+  Eigen::MatrixXd P(5, 5);
+  for (int i = 0; i < 5; ++i) {
+    ASSERT_EQ(y["P"][i].size(), 5u);
+    for (int j = 0; j < 5; ++j) P(i, j) = y["P"][i][j].as<double>();
+  }
+  EXPECT_EQ(P, d.lqr.P);
+  EXPECT_EQ(P, P.transpose());
+  const Eigen::MatrixXd K = (d.plant.B.transpose() * P) / o.r;
+  for (int j = 0; j < 5; ++j) EXPECT_REL(y["K"][j].as<double>(), K(0, j), 1e-14) << j;
   ASSERT_EQ(y["closed_loop_poles"].size(), 5u);
   for (std::size_t i = 0; i < 5; ++i) EXPECT_LT(y["closed_loop_poles"][i]["re"].as<double>(), 0);
   EXPECT_FALSE(y["paper_table1"]["stable"].as<bool>());

@@ -142,7 +142,9 @@ namespace {
 
 std::string Num(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v == 0.0 ? 0.0 : v);  // no "-0"
+  // 17 significant digits: every printed number reads back as the same double, so the design
+  // can be checked against another tool to the last bit.
+  std::snprintf(buf, sizeof buf, "%.17g", v == 0.0 ? 0.0 : v);  // no "-0"
   return buf;
 }
 
@@ -188,7 +190,12 @@ std::string LqrReportYaml(const LqrDesignOptions& o) {
      << "  Q_diagonal: " << FlowList(o.q_diag) << "\n"
      << "  R: " << Num(o.r) << "\n"
      << "K: " << FlowList(d.lqr.K.row(0).transpose()) << "\n"
-     << "pid:\n";
+     << "# the stabilizing solution of A'P + PA - P B R^-1 B' P + Q = 0 (K = R^-1 B' P)\n"
+     << "P:\n";
+  for (Eigen::Index i = 0; i < d.lqr.P.rows(); ++i) {
+    os << "  - " << FlowList(d.lqr.P.row(i).transpose()) << "\n";
+  }
+  os << "pid:\n";
   WriteGains(os, "  ", d.gains);
   os << "closed_loop_poles:\n";
   WritePoles(os, "  ", d.lqr.closed_loop_poles);

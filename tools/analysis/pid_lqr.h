@@ -114,9 +114,9 @@ PidLqrDesign DesignPidLqr(const TwbmrLinear& plant, const Eigen::MatrixXd& Q,
                           double dt_s = 1e-3);
 PidLqrDesign DesignPidLqr(const LqrDesignOptions& options);
 
-// The design as YAML, for `wiresim lqr`: plant, weights, K, the PID gains under the names Kpx,
-// Kix, Kdx, Kp_theta, Ki_theta, Kd_theta, closed-loop poles, step metrics, and the Table 1
-// gains' poles in both sign readings of (36), for comparison. Throws as SolveCare does.
+// The design as YAML, for `wiresim lqr`, numbers to 17 digits: plant, weights, K, P, the PID gains
+// under the names Kpx, Kix, Kdx, Kp_theta, Ki_theta, Kd_theta, closed-loop poles, step metrics, and
+// the Table 1 gains' poles in both sign readings of (36), for comparison. Throws as SolveCare does.
 std::string LqrReportYaml(const LqrDesignOptions& options = DefaultPidLqrOptions());
 
 }  // namespace wiresim::analysis

@@ -152,8 +152,11 @@ Eigen::MatrixXd SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
     throw std::runtime_error("SolveCare: U11 of the stable subspace is singular (rcond " +
                              Sci(rcond) + "): (A, B) is not stabilizable, no stabilizing solution");
   }
-  Eigen::MatrixXd P = lu.solve(U21.transpose()).transpose();
-  P = 0.5 * (P + P.transpose());
+  const Eigen::MatrixXd P_solved = lu.solve(U21.transpose()).transpose();
+  // Into a new matrix: assigned to P_solved itself, the expression would read entries it has
+  // already overwritten (Eigen does not guard transpose aliasing inside a sum), leaving
+  // P(i,j) = 3/4 P_ij + 1/4 P_ji. a + b == b + a in floating point, so P is exactly symmetric.
+  const Eigen::MatrixXd P = 0.5 * (P_solved + P_solved.transpose());
 
   const double residual = CareRelativeResidual(A, B, Q, R, P);
   if (!(residual <= kResidualTol)) {
