@@ -1,6 +1,7 @@
 #include "engine/cvode_integrator.h"
 
 #include <cstdlib>
+#include <limits>
 #include <stdexcept>
 
 namespace wiresim {
@@ -20,8 +21,10 @@ CvodeIntegrator::CvodeIntegrator(int num_states, int num_roots, const Simulation
   // crashed when the allocation failed. Beyond 5,000 states (200 MB), use a fixed-step solver.
   constexpr int kMaxDenseStates = 5000;
   if (n_ > kMaxDenseStates)
-    throw std::runtime_error(std::to_string(n_) + " states are too many for bdf and adams (at "
-                             "most " + std::to_string(kMaxDenseStates) +
+    throw std::runtime_error(std::to_string(n_) +
+                             " states are too many for bdf and adams (at "
+                             "most " +
+                             std::to_string(kMaxDenseStates) +
                              ": their dense Jacobian would need " +
                              std::to_string(static_cast<long>(8.0 * n_ * n_ / 1e6)) +
                              " MB); choose solver rk4 or euler");
@@ -35,13 +38,16 @@ CvodeIntegrator::CvodeIntegrator(int num_states, int num_roots, const Simulation
   N_VConst(0.0, y_);
   Check(CVodeInit(mem_, RhsTrampoline, 0.0, y_), "CVodeInit");
   Check(CVodeSetUserData(mem_, this), "CVodeSetUserData");
+  Check(CVodeSetErrHandlerFn(mem_, ErrorHandler, this), "CVodeSetErrHandlerFn");
   Check(CVodeSStolerances(mem_, s.rel_tol, s.abs_tol), "CVodeSStolerances");
   Check(CVodeSetLinearSolver(mem_, ls_, a_), "CVodeSetLinearSolver");
   Check(CVodeSetMaxNumSteps(mem_, 100000), "CVodeSetMaxNumSteps");
   Check(CVodeSetMaxErrTestFails(mem_, 20), "CVodeSetMaxErrTestFails");
   Check(CVodeSetMaxConvFails(mem_, 50), "CVodeSetMaxConvFails");
   Check(CVodeSetMaxHnilWarns(mem_, -1), "CVodeSetMaxHnilWarns");
-  if (s.max_step > 0) Check(CVodeSetMaxStep(mem_, s.max_step), "CVodeSetMaxStep");
+  const double max_step = s.MaxStepLimit();
+  if (max_step > 0 && max_step < std::numeric_limits<double>::infinity())
+    Check(CVodeSetMaxStep(mem_, max_step), "CVodeSetMaxStep");
   if (nroots_ > 0) {
     Check(CVodeRootInit(mem_, nroots_, RootTrampoline), "CVodeRootInit");
     // A root found right after a restart is a real crossing, not noise.
@@ -112,6 +118,19 @@ long CvodeIntegrator::Rhs() const {
   CVodeGetNumRhsEvals(mem_, &n);
   CVodeGetNumLinRhsEvals(mem_, &nls);  // finite-difference Jacobian columns
   return n + nls;
+}
+
+std::string CvodeIntegrator::TakeLastMessage() {
+  std::string m = last_message_.empty() ? "" : " (CVODE: " + last_message_ + ")";
+  last_message_.clear();
+  return m;
+}
+
+void CvodeIntegrator::ErrorHandler(int error_code, const char* /*module*/, const char* /*function*/,
+                                   char* msg, void* user) {
+  // Warnings (error_code > 0) are dropped, as CVodeSetMaxHnilWarns(-1) drops its own.
+  if (error_code >= 0 || msg == nullptr) return;
+  static_cast<CvodeIntegrator*>(user)->last_message_ = msg;
 }
 
 int CvodeIntegrator::RhsTrampoline(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {

@@ -38,6 +38,10 @@ class CvodeIntegrator {
   void RootDirections(int* dirs);
   static std::string FlagName(int flag);
   double CurrentStepSize() const;
+  int num_states() const { return n_; }
+  // CVODE's own words about its last failure (" (CVODE: ...)"), or "", and forgets them. Its
+  // error handler is routed here, so nothing of its raw banner reaches stderr.
+  std::string TakeLastMessage();
 
   // Totals over every Reset (CVodeReInit resets CVODE's own counters).
   long steps() const { return steps_total_ + Steps(); }
@@ -48,6 +52,8 @@ class CvodeIntegrator {
   long Rhs() const;
   static int RhsTrampoline(sunrealtype t, N_Vector y, N_Vector ydot, void* user);
   static int RootTrampoline(sunrealtype t, N_Vector y, sunrealtype* gout, void* user);
+  static void ErrorHandler(int error_code, const char* module, const char* function, char* msg,
+                           void* user);
 
   int n_, nroots_;
   RhsFunction f_;
@@ -60,6 +66,7 @@ class CvodeIntegrator {
   void* mem_ = nullptr;
   bool initialized_ = false;
   long steps_total_ = 0, rhs_total_ = 0;
+  std::string last_message_;
 };
 
 }  // namespace wiresim

@@ -145,12 +145,17 @@ void Evaluator::CompleteMajorStep() {
   run_.major = false;
 }
 
-double Evaluator::NextTimeEvent() {
+double Evaluator::NextTimeEvent(int* asking_block) {
   double next = kInfinity;
+  int asking = -1;
   for (size_t b = 0; b < contexts_.size(); ++b) {
     double t = cd_.flat.blocks[b].block->NextTimeEvent(contexts_[b]);
-    if (t > run_.time && t < next) next = t;
+    if (t > run_.time && t < next) {
+      next = t;
+      asking = static_cast<int>(b);
+    }
   }
+  if (asking_block != nullptr) *asking_block = asking;
   return next;
 }
 

@@ -40,8 +40,9 @@ class Evaluator {
   void OnSampleHits();    // blocks whose rate hits now (run().rate_hit)
   void UpdateDiscrete();  // the same blocks, after the outputs
   void CompleteMajorStep();
-  // The earliest time event any block asks for, strictly after run().time.
-  double NextTimeEvent();
+  // The earliest time event any block asks for, strictly after run().time; `asking_block`
+  // (if given) receives the block that asks for it, or -1.
+  double NextTimeEvent(int* asking_block = nullptr);
 
   // The value of an output port, for recording and analysis.
   std::span<const double> output(int block, int port) const;

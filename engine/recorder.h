@@ -9,27 +9,28 @@
 #include <vector>
 
 #include "engine/compiled_diagram.h"
+#include "engine/record_sink.h"
 
 namespace wiresim {
 
 class Evaluator;
 
 // A file could not be written: before the run it is a DiagramError; mid-run a SimulationError.
-class Recorder {
+class Recorder : public RecordSink {
  public:
   // Creates `dir` if needed and opens every file, writing the header. Throws DiagramError.
   Recorder(const CompiledDiagram& cd, const std::string& dir);
-  ~Recorder();
+  ~Recorder() override;
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
   // Records every block whose decimation selects grid point `grid_index` (or all, when
   // `force`), at time `t`, from the evaluator's current signals.
-  void Record(const Evaluator& ev, double t, long grid_index, bool force);
+  void Record(const Evaluator& ev, double t, long grid_index, bool force) override;
   // Writes out what is buffered; throws std::runtime_error on a write error.
-  void Flush();
+  void Flush() override;
   // Flushes now if the last flush is older than a second.
-  void FlushIfDue();
+  void FlushIfDue() override;
   const std::vector<std::string>& paths() const { return paths_; }
   static std::vector<std::string> ColumnNames(const CompiledDiagram& cd, int block);
 

@@ -6,12 +6,17 @@
 
 namespace wiresim {
 
+class DenseOutput;  // engine/stepper.h
+
 struct RunState {
   double time = 0;
   const double* x = nullptr;    // continuous states of the whole diagram
   double* x_mutable = nullptr;  // non-null only where blocks may reset states (start, events)
   double* xdot = nullptr;       // derivatives, during CalcDerivatives
   bool major = false;
+  // The state anywhere inside the last accepted step (set by the event loop; null before the
+  // first step): for blocks that keep a history finer than the step ends.
+  DenseOutput* dense_output = nullptr;
   std::vector<char> rate_hit;  // per sample rate: does it hit now (during a hit's output pass)
 
   // Stop requests, collected during a major step.

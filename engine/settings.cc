@@ -1,6 +1,8 @@
 #include "engine/settings.h"
 
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 
 #include "engine/expression.h"
 #include "engine/yaml_tree.h"
@@ -28,6 +30,39 @@ bool ParseSolverName(const std::string& name, SolverKind* out) {
       return true;
     }
   return false;
+}
+
+bool ParseMaxStep(const std::string& text, SimulationSettings* s, std::string* why) {
+  if (text == "auto") {
+    s->max_step_auto = true;
+    return true;
+  }
+  double m = 0;
+  if (text == ".inf" || text == "inf" || text == ".Inf" || text == ".INF") {
+    m = std::numeric_limits<double>::infinity();
+  } else {
+    char* end = nullptr;
+    errno = 0;
+    m = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || std::isnan(m) ||
+        std::isinf(m)) {
+      *why = "max_step must be 'auto', a positive number or .inf, got '" + text + "'";
+      return false;
+    }
+  }
+  if (!(m > 0)) {
+    *why = "max_step must be positive, got '" + text + "'";
+    return false;
+  }
+  s->max_step_auto = false;
+  s->max_step = m;
+  return true;
+}
+
+std::string MaxStepText(const SimulationSettings& s) {
+  if (s.max_step_auto) return "auto";
+  if (std::isinf(s.max_step)) return ".inf";
+  return FormatDouble(s.max_step);
 }
 
 SimulationSettings ReadSimulationSettings(const YNode* node, const Workspace& ws,
@@ -63,8 +98,12 @@ SimulationSettings ReadSimulationSettings(const YNode* node, const Workspace& ws
     } else if (k == "abs_tol") {
       s.abs_tol = positive(number());
     } else if (k == "max_step") {
-      double m = positive(number(true));
-      s.max_step = std::isinf(m) ? 0 : m;
+      if (value.is_scalar() && value.scalar() == "auto") {
+        s.max_step_auto = true;
+      } else {
+        s.max_step_auto = false;
+        s.max_step = positive(number(true));
+      }
     } else if (k == "step") {
       s.step = positive(number());
     } else if (k == "output_interval") {

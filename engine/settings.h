@@ -1,6 +1,7 @@
 // The `simulation:` settings of diagram-format.md.
 #pragma once
 
+#include <limits>
 #include <string>
 
 #include "engine/diagnostics.h"
@@ -19,7 +20,10 @@ struct SimulationSettings {
   SolverKind solver = SolverKind::kBdf;
   double rel_tol = 1e-6;
   double abs_tol = 1e-8;
-  double max_step = 0;  // 0: unbounded
+  // The largest step of bdf and adams: `auto` ((stop_time - start_time) / 50, as Simulink's),
+  // else max_step (a positive number, or infinity for unbounded). Read it with MaxStepLimit().
+  bool max_step_auto = true;
+  double max_step = std::numeric_limits<double>::infinity();
   double step = 1e-3;
   double output_interval = 0.01;
   LoopPolicy algebraic_loops = LoopPolicy::kSolve;
@@ -27,7 +31,15 @@ struct SimulationSettings {
   SourceLoc loc;  // of the simulation mapping, for errors about the settings as a whole
 
   bool variable_step() const { return solver == SolverKind::kBdf || solver == SolverKind::kAdams; }
+  // The step bound in force: the resolved `auto`, a number, or infinity.
+  double MaxStepLimit() const { return max_step_auto ? (stop_time - start_time) / 50 : max_step; }
 };
+
+// Parses a max_step as written on the command line or in run records: "auto", a positive
+// number, or ".inf" / "inf" (unbounded). Returns false, with `why`, for anything else.
+bool ParseMaxStep(const std::string& text, SimulationSettings* s, std::string* why);
+// The setting as the user would write it: "auto", ".inf" or the number.
+std::string MaxStepText(const SimulationSettings& s);
 
 // Reads the mapping (may be null), evaluating numbers over the top-level workspace.
 SimulationSettings ReadSimulationSettings(const YNode* node, const Workspace& ws,

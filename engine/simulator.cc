@@ -1,3 +1,7 @@
+// The event loop: one loop over any Stepper (engine/stepper.h). It lands on every time event,
+// checks the zero-crossing functions along every accepted step on the stepper's dense output,
+// restarts the stepper at the first located crossing, runs the blocks' event hooks and records
+// the output grid. docs/engine.md describes the loop and why it is built this way.
 #include "engine/simulator.h"
 
 #include <algorithm>
@@ -5,67 +9,79 @@
 #include <cmath>
 #include <exception>
 
-#include "engine/cvode_integrator.h"
+#include "engine/crossing_locator.h"
+#include "engine/output_grid.h"
+#include "engine/sample_clock.h"
+#include "engine/stepper.h"
 #include "engine/value.h"
 
 namespace wiresim {
 
 namespace {
 
-// Two instants closer than this are one instant (a grid point and a sample hit computed by
-// different multiplications, say).
-double TimeTolerance(double t) { return 64 * 2.220446049250313e-16 * std::max(1.0, std::abs(t)); }
-
 // Zero crossings closer together than this count as "consecutive" (blocks.md, the ZC rule).
 double ZeroCrossingResolution(double t) { return 1e-10 * std::max(1.0, std::abs(t)); }
+
+// Time events that come back within the time tolerance this many times in a row, with no
+// step between them, come from a block asking for instants the time axis cannot resolve.
+constexpr int kMaxDueEventsInARow = 1000;
+// Rows recorded inside one step between two checks of the interrupt flag and the flush.
+constexpr long kRowsBetweenChecks = 4096;
+// Zero-crossing functions are checked at least this often along a step, as a fraction of
+// the run's span (max_step auto is span / 50: eight checks per longest step).
+constexpr double kChecksPerSpan = 400;
 
 }  // namespace
 
 class Simulator::Impl {
  public:
   Impl(CompiledDiagram& cd, RunOptions options)
-      : cd_(cd), s_(cd.settings()), options_(std::move(options)), ev_(cd) {
+      : cd_(cd),
+        s_(cd.settings()),
+        options_(std::move(options)),
+        ev_(cd),
+        grid_(s_.start_time, s_.stop_time, s_.output_interval),
+        clock_(cd.rates),
+        locator_(cd.num_zero_crossings) {
     ValidateSettings(s_, s_.loc);
-    if (options_.record) recorder_ = std::make_unique<Recorder>(cd, options_.output_dir);
-    // CVODE needs at least one state; a diagram without any gets a dummy x' = 0, which also
-    // gives its zero crossings a solver to locate them.
+    ValidateTimeResolution();
+    if (options_.record) {
+      recorder_ = std::make_unique<Recorder>(cd, options_.output_dir);
+      sinks_.push_back(recorder_.get());
+    }
+    for (RecordSink* sink : options_.extra_sinks)
+      if (sink != nullptr) sinks_.push_back(sink);
+    // A stepper needs at least one state; a diagram without any gets a dummy x' = 0, which also
+    // gives its zero crossings a dense output to be located on.
     n_ = std::max(cd.num_states, 1);
     x_.assign(n_, 0.0);
     xtmp_.assign(n_, 0.0);
+    xdot_.assign(n_, 0.0);
     nz_ = cd.num_zero_crossings;
-    g_old_.assign(nz_, 0.0);
-    g_new_.assign(nz_, 0.0);
+    g_.assign(nz_, 0.0);
+    g_step_end_.assign(nz_, 0.0);
     dirs_.assign(nz_, 0);
-    next_hit_.assign(cd.rates.size(), 0);
-    max_step_ = s_.max_step > 0 ? s_.max_step : kInfinity;
+    max_step_ = s_.MaxStepLimit();
     for (const FlatBlock& fb : cd.flat.blocks)
       max_step_ = std::min(max_step_, fb.block->max_step_sec());
-    const double span = s_.stop_time - s_.start_time;
-    last_grid_ = static_cast<long>(std::floor(span / s_.output_interval + 1e-9));
-    if (s_.start_time + last_grid_ * s_.output_interval <
-        s_.stop_time - TimeTolerance(s_.stop_time))
-      ++last_grid_;  // the stop time itself closes the grid
+    check_spacing_ = (s_.stop_time - s_.start_time) / kChecksPerSpan;
   }
 
   SimulationStats Run() {
     auto wall_start = std::chrono::steady_clock::now();
     stats_ = {};
     stats_.start_time = s_.start_time;
-    double t = s_.start_time;
     try {
-      ev_.Start(t, x_);
-      ev_.run().x = x_.data();
-      for (size_t r = 0; r < cd_.rates.size(); ++r) {
-        const SampleTime& rate = cd_.rates[r];
-        next_hit_[r] = static_cast<long>(std::ceil((t - rate.offset_sec) / rate.period_sec - 1e-9));
-        if (next_hit_[r] < 0) next_hit_[r] = 0;
-      }
-      ProcessEvent(t);
-      if (!Finished()) {
-        if (s_.variable_step()) {
-          RunVariableStep(t);
+      Begin(s_.start_time);
+      while (t_ < s_.stop_time - TimeTolerance(s_.stop_time) && !Finished()) {
+        CheckInterrupt(t_);
+        int asking = -1;
+        const double t_event = NextEventTime(t_, &asking);
+        if (t_event <= t_ + TimeTolerance(t_)) {
+          ConsumeDueEvent(t_event, asking);
         } else {
-          RunFixedStep(t);
+          due_events_in_a_row_ = 0;
+          StepOnce(t_event);
         }
       }
     } catch (...) {
@@ -84,52 +100,178 @@ class Simulator::Impl {
   }
 
  private:
-  // ---- the output grid ----
-  double GridTime(long i) const {
-    return std::min(s_.start_time + static_cast<double>(i) * s_.output_interval, s_.stop_time);
-  }
-  bool GridLeft() const { return next_grid_ <= last_grid_; }
+  // ---- checks before the run ----
 
-  void RecordGrid(double t_grid) {
-    if (recorder_) recorder_->Record(ev_, t_grid, next_grid_, false);
-    ++next_grid_;
-    steps_since_output_ = 0;
-  }
-
-  // Grid points strictly before `t_end` (less the tolerance when `t_end` is an event, whose
-  // grid point is recorded after it), each from the interpolated state and frozen modes.
-  template <class StateAt>
-  void RecordInterpolated(double t_end, bool t_end_is_event, StateAt state_at) {
-    double limit = t_end_is_event ? t_end - TimeTolerance(t_end) : t_end;
-    while (GridLeft() && GridTime(next_grid_) < limit) {
-      double tg = GridTime(next_grid_);
-      state_at(tg, xtmp_.data());
-      ev_.run().time = tg;
-      ev_.run().x = xtmp_.data();
-      ev_.CalcOutputs();
-      RecordGrid(tg);
+  // Instants closer than the time tolerance are one instant: an output interval, fixed step or
+  // sample period below it would merge distinct rows or hits into one (or never advance).
+  void ValidateTimeResolution() {
+    const double far = std::max(std::abs(s_.start_time), std::abs(s_.stop_time));
+    const double resolution = 4 * TimeTolerance(far);
+    const std::string why = " is below the time resolution at t=" + FormatDouble(far) + " (" +
+                            FormatDouble(resolution) + " s): distinct instants would merge";
+    if (!(s_.output_interval > resolution))
+      throw DiagramError(s_.loc, "output_interval " + FormatDouble(s_.output_interval) + why);
+    if (!s_.variable_step() && !(s_.step > resolution))
+      throw DiagramError(s_.loc, "step " + FormatDouble(s_.step) + why);
+    for (size_t b = 0; b < cd_.flat.blocks.size(); ++b) {
+      const int r = cd_.info[b].rate_index;
+      if (r < 0 || cd_.rates[r].period_sec > resolution) continue;
+      throw DiagramError(cd_.flat.blocks[b].loc, "block '" + cd_.flat.blocks[b].name +
+                                                     "': sample time " +
+                                                     FormatDouble(cd_.rates[r].period_sec) + why);
     }
+  }
+
+  // ---- the start ----
+
+  void Begin(double t0) {
+    t_ = t0;
+    ev_.Start(t0, x_);
+    ev_.run().x = x_.data();
+    clock_.Start(t0);
+    stepper_ = MakeStepper(s_, n_, max_step_, [this](double t, const double* x, double* xdot) {
+      Derivatives(t, x, xdot);
+    });
+    stepper_->Reset(t0, x_.data());
+    ev_.run().dense_output = stepper_.get();
+    ProcessEvent(t0);
+    Restart(t0);
+    if (!Finished()) ApplyStartRule(t0);
+  }
+
+  // blocks.md: an input exactly on a threshold at the start counts as a crossing in the
+  // direction it leaves the threshold, so no step is integrated with the threshold's mode.
+  // The direction is read a short time later along the predicted trajectory
+  // x(t0 + d) = x0 + d x'(t0), with the modes of the start.
+  void ApplyStartRule(double t0) {
+    std::vector<int> pending;
+    for (int i = 0; i < nz_; ++i)
+      if (locator_.left()[i] == 0) pending.push_back(i);
+    if (pending.empty()) return;
+    std::fill(dirs_.begin(), dirs_.end(), 0);
+    Derivatives(t0, x_.data(), xdot_.data());
+    const double horizon = NextEventTime(t0, nullptr) - t0;
+    for (double d : {1e-10, 1e-7, 1e-4}) {
+      d *= std::max(1.0, std::abs(t0));
+      if (d >= 0.5 * horizon) break;
+      for (int k = 0; k < n_; ++k) xtmp_[k] = x_[k] + d * xdot_[k];
+      ZeroCrossingsAt(t0 + d, xtmp_.data(), g_.data());
+      for (int i : pending)
+        if (dirs_[i] == 0 && g_[i] != 0) dirs_[i] = g_[i] > 0 ? 1 : -1;
+    }
+    if (std::all_of(dirs_.begin(), dirs_.end(), [](int d) { return d == 0; })) return;
+    EvaluateMinor(t0, x_.data());
+    HandleRoots(t0);
+    SettleModes();
+    ev_.CompleteMajorStep();
+    CheckStop(t0);
+    Restart(t0);
+  }
+
+  // ---- one pass of the loop ----
+
+  void StepOnce(double t_event) {
+    double t_stop = t_event;
+    if (stepper_->lands_on_output_times() && grid_.Left() &&
+        grid_.NextTime() > t_ + TimeTolerance(t_))
+      t_stop = std::min(t_stop, grid_.NextTime());
+    const double ta = t_;
+    const double tb = stepper_->Step(t_stop);
+    CheckProgress(ta, tb, stepper_->state());
+    if (ScanStep(ta, tb)) return;  // a crossing inside the step: restarted there
+    t_ = tb;
+    std::copy(stepper_->state(), stepper_->state() + n_, x_.begin());
+    if (tb >= t_event - TimeTolerance(t_event)) {
+      ProcessEvent(tb);
+      Restart(tb);
+    } else if (ProcessStep(tb)) {
+      Restart(tb);
+    } else if (nz_ > 0) {
+      locator_.SetLeft(tb, g_step_end_.data());  // modes unchanged: the values stand
+    }
+  }
+
+  // The accepted step (ta, tb]: output times inside it are recorded from the dense output;
+  // the zero-crossing functions are sampled there, at check points where the step is long,
+  // and at tb. Returns true when a crossing was located (and handled: restarted there).
+  bool ScanStep(double ta, double tb) {
+    double next_check = ta + check_spacing_;
+    while (true) {
+      const double tg = grid_.Left() ? grid_.NextTime() : kInfinity;
+      const bool grid_due = tg < tb - TimeTolerance(tb);
+      const bool check_due = nz_ > 0 && next_check < tb - 0.25 * check_spacing_;
+      if (!grid_due && !check_due) break;
+      const bool at_grid = grid_due && (!check_due || tg <= next_check);
+      const double t = at_grid ? tg : next_check;
+      if (SampleCrossed(t, g_.data())) return HandleCrossing(t, g_.data());
+      if (at_grid) RecordGridPoint(t);
+      next_check = t + check_spacing_;
+    }
+    ev_.run().x = x_.data();
+    if (nz_ == 0) return false;
+    ZeroCrossingsAt(tb, stepper_->state(), g_step_end_.data());
+    if (locator_.CrossedSince(g_step_end_.data())) return HandleCrossing(tb, g_step_end_.data());
+    return false;
+  }
+
+  // Evaluates the outputs at t on the dense output (and the ZC functions, if any); true when
+  // one of them changed sign since the last sample. Otherwise t becomes the last sample.
+  bool SampleCrossed(double t, double* g) {
+    stepper_->StateAt(t, xtmp_.data());
+    EvaluateMinor(t, xtmp_.data());
+    if (nz_ == 0) return false;
+    ev_.CalcZeroCrossings(g);
+    if (locator_.CrossedSince(g)) return true;
+    locator_.SetLeft(t, g);
+    return false;
+  }
+
+  // A crossing in (left, t_right]: locate the first one, switch modes there, restart.
+  bool HandleCrossing(double t_right, const double* g_right) {
+    const double t_root = locator_.Locate(t_right, g_right, [this](double t, double* g) {
+      stepper_->StateAt(t, xtmp_.data());
+      ZeroCrossingsAt(t, xtmp_.data(), g);
+    });
+    dirs_ = locator_.directions();
+    stepper_->StateAt(t_root, x_.data());
+    t_ = t_root;
+    EvaluateMinor(t_root, x_.data());  // the blocks see their inputs at the crossing
+    HandleRoots(t_root);
+    ProcessEvent(t_root);
+    Restart(t_root);
+    return true;
+  }
+
+  // A time event within the tolerance of now: coincident instants are one event, processed at
+  // the later of them, so that every block whose instant it is sees it reached.
+  void ConsumeDueEvent(double t_event, int asking_block) {
+    if (++due_events_in_a_row_ > kMaxDueEventsInARow) {
+      std::string who =
+          asking_block >= 0 ? "block '" + cd_.flat.blocks[asking_block].name + "'" : "the diagram";
+      throw SimulationError(t_, who +
+                                    " asks for time events closer together than the time "
+                                    "resolution at t=" +
+                                    FormatDouble(t_));
+    }
+    t_ = std::max(t_, t_event);
+    ProcessEvent(t_);
+    Restart(t_);
+  }
+
+  // After a discontinuity at t: the stepper starts afresh, and the ZC functions' signs are
+  // taken with the new modes. A function exactly at zero there (one that just crossed, or a
+  // held limit) has no sign yet: it takes the first nonzero value it meets, so that staying
+  // on zero is no crossing.
+  void Restart(double t) {
+    stepper_->Reset(t, x_.data());
+    if (nz_ == 0) return;
+    ZeroCrossingsAt(t, x_.data(), g_.data());
+    locator_.SetLeft(t, g_.data());
+    ev_.run().time = t;
     ev_.run().x = x_.data();
   }
 
-  // After a major step at t: the grid point at t, if there is one.
-  void RecordAt(double t) {
-    while (GridLeft() && std::abs(GridTime(next_grid_) - t) <= TimeTolerance(t))
-      RecordGrid(GridTime(next_grid_));
-  }
-
-  // ---- time events ----
-  double HitTime(size_t r, long k) const {
-    return cd_.rates[r].offset_sec + static_cast<double>(k) * cd_.rates[r].period_sec;
-  }
-
-  double NextEventTime(double t) {
-    double next = s_.stop_time;
-    for (size_t r = 0; r < cd_.rates.size(); ++r) next = std::min(next, HitTime(r, next_hit_[r]));
-    ev_.run().time = t;
-    next = std::min(next, ev_.NextTimeEvent());
-    return next;
-  }
+  // ---- major points ----
 
   // Everything that happens at a major point that is an event (or the start): sample hits,
   // modes, recording, discrete updates, history.
@@ -137,22 +279,13 @@ class Simulator::Impl {
     RunState& run = ev_.run();
     run.time = t;
     run.x = x_.data();
-    bool any_hit = false;
-    for (size_t r = 0; r < cd_.rates.size(); ++r) {
-      bool hit = std::abs(HitTime(r, next_hit_[r]) - t) <= TimeTolerance(t);
-      run.rate_hit[r] = hit;
-      any_hit = any_hit || hit;
-    }
+    const bool any_hit = clock_.HitsAt(t, &run.rate_hit);
     if (any_hit) ev_.OnSampleHits();
-    ev_.CalcOutputsMajor();
-    // Modes can cascade through a mode-dependent feedback; settle them (bounded).
-    for (int k = 0; k < 8 && ev_.CalcOutputsMajor(); ++k) {
-    }
+    SettleModes();
     RecordAt(t);
     if (any_hit) {
       ev_.UpdateDiscrete();
-      for (size_t r = 0; r < cd_.rates.size(); ++r)
-        if (run.rate_hit[r]) ++next_hit_[r];
+      clock_.Consume(run.rate_hit, t);
       std::fill(run.rate_hit.begin(), run.rate_hit.end(), 0);
       ev_.CalcOutputs();  // outputs after the update, for what follows
     }
@@ -163,7 +296,15 @@ class Simulator::Impl {
     CheckStop(t);
   }
 
-  // A major point that is no event: modes follow their inputs.
+  // A major output pass; modes can cascade through a mode-dependent feedback: settle them
+  // (bounded).
+  void SettleModes() {
+    ev_.CalcOutputsMajor();
+    for (int k = 0; k < 8 && ev_.CalcOutputsMajor(); ++k) {
+    }
+  }
+
+  // A major point that is no event: modes follow their inputs. True when a mode changed.
   bool ProcessStep(double t) {
     ev_.run().time = t;
     ev_.run().x = x_.data();
@@ -179,12 +320,14 @@ class Simulator::Impl {
       stats_.stopped_by_block = true;
       stats_.stop_message = ev_.run().stop_message;
       stop_time_ = t;
-      if (recorder_) recorder_->Record(ev_, t, next_grid_, true);  // the last instant
+      for (RecordSink* sink : sinks_) sink->Record(ev_, t, grid_.next(), true);  // the last row
     }
   }
 
   bool Finished() const { return stats_.stopped_by_block; }
 
+  // The located crossings of dirs_: the blocks switch modes (and may reset states). The ZC
+  // guard of blocks.md counts crossings that pile up at one instant.
   void HandleRoots(double t) {
     int block = ev_.HandleZeroCrossings(dirs_, x_.data());
     ++stats_.zero_crossings;
@@ -203,14 +346,46 @@ class Simulator::Impl {
     last_crossing_ = t;
   }
 
-  // A solution that blows up in finite time makes CVODE take ever smaller steps towards the
-  // singularity without failing; in one-step mode its own step limit never trips. Fail when
-  // the state is no longer finite, or when time stops advancing.
-  void CheckProgress(double t_before, double t_after) {
-    for (int i = 0; i < n_; ++i) {
-      if (!std::isfinite(x_[i]))
-        throw SimulationError(t_after, "the state is no longer finite (a finite-time blow-up?)");
+  // ---- time events ----
+
+  double NextEventTime(double t, int* asking_block) {
+    ev_.run().time = t;
+    double next = std::min(s_.stop_time, clock_.NextHit());
+    const double block_event = ev_.NextTimeEvent(asking_block);
+    if (block_event < next) return block_event;
+    if (asking_block != nullptr) *asking_block = -1;
+    return next;
+  }
+
+  // ---- the output grid ----
+
+  void RecordGridPoint(double t_grid) {
+    for (RecordSink* sink : sinks_) sink->Record(ev_, t_grid, grid_.next(), false);
+    grid_.Advance();
+    stepper_->OutputReached();
+    // One step may span millions of rows: stay responsive to an interrupt in between.
+    if (++rows_since_check_ >= kRowsBetweenChecks) {
+      rows_since_check_ = 0;
+      CheckInterrupt(t_grid);
     }
+  }
+
+  // After a major point at t: the grid point at t, if there is one.
+  void RecordAt(double t) {
+    while (grid_.Left() && std::abs(grid_.NextTime() - t) <= TimeTolerance(t))
+      RecordGridPoint(grid_.NextTime());
+  }
+
+  // ---- health of the run ----
+
+  // A solution that blows up in finite time makes the solver take ever smaller steps towards
+  // the singularity without failing. Fail when the state is no longer finite, or when time
+  // stops advancing.
+  void CheckProgress(double t_before, double t_after, const double* x) {
+    for (int i = 0; i < cd_.num_states; ++i)
+      if (!std::isfinite(x[i]))
+        throw SimulationError(
+            t_after, DescribeState(i) + " is " + FormatDouble(x[i]) + " (a finite-time blow-up?)");
     if (t_after - t_before <= 4 * TimeTolerance(t_after)) {
       if (++stalled_steps_ > 1000)
         throw SimulationError(t_after,
@@ -221,272 +396,91 @@ class Simulator::Impl {
     }
   }
 
+  // "block 'plant': state 'x2'", for the state at index i of the diagram's state vector.
+  std::string DescribeState(int i) const {
+    for (size_t b = 0; b < cd_.flat.blocks.size(); ++b) {
+      const Block& block = *cd_.flat.blocks[b].block;
+      const int first = cd_.info[b].state_offset;
+      if (i < first || i >= first + block.num_states()) continue;
+      const int k = i - first;
+      std::string local = k < static_cast<int>(block.state_names().size())
+                              ? block.state_names()[k]
+                              : std::string("x").append(std::to_string(k + 1));
+      return "block '" + cd_.flat.blocks[b].name + "': state '" + local + "'";
+    }
+    return "state " + std::to_string(i + 1);
+  }
+
   void CheckInterrupt(double t) {
     if (options_.interrupt != nullptr && *options_.interrupt != 0)
       throw InterruptedError(t, static_cast<int>(*options_.interrupt));
-    if (recorder_) recorder_->FlushIfDue();
+    for (RecordSink* sink : sinks_) sink->FlushIfDue();
     if (options_.progress) options_.progress(t);
   }
 
-  // ---- the right-hand side, shared by both solver families ----
-  void Derivatives(double t, const double* x, double* xdot) {
+  // ---- evaluations ----
+
+  void EvaluateMinor(double t, const double* x) {
     RunState& run = ev_.run();
     run.time = t;
     run.x = x;
     ev_.CalcOutputs();
+  }
+
+  void Derivatives(double t, const double* x, double* xdot) {
+    EvaluateMinor(t, x);
     xdot[n_ - 1] = 0;  // the dummy state, when there is one
     ev_.CalcDerivatives(xdot);
-  }
-  void Roots(double t, const double* x, double* g) {
-    RunState& run = ev_.run();
-    run.time = t;
-    run.x = x;
-    ev_.CalcOutputs();
-    ev_.CalcZeroCrossings(g);
-  }
-
-  // Exceptions must not cross CVODE's C frames: keep the first and report failure.
-  template <class F>
-  int Guarded(F&& f) {
-    try {
-      f();
-      return 0;
-    } catch (...) {
-      if (!callback_error_) callback_error_ = std::current_exception();
-      return -1;
-    }
+    for (int i = 0; i < cd_.num_states; ++i)
+      if (!std::isfinite(xdot[i]))
+        throw NonFiniteDerivative(t, DescribeState(i) + ": its derivative is " +
+                                         FormatDouble(xdot[i]) +
+                                         " (a finite-time blow-up, or an input out of a "
+                                         "block's domain?)");
   }
 
-  // ---- variable step: CVODE ----
-  void RunVariableStep(double t) {
-    SimulationSettings solver_settings = s_;
-    if (max_step_ < kInfinity) solver_settings.max_step = max_step_;  // delays cap the step
-    // The dummy state of a stateless diagram has no local error, so CVODE's steps would grow
-    // without bound and could step over a pair of crossings between two root checks: there,
-    // the output interval bounds the step.
-    if (cd_.num_states == 0 && nz_ > 0 &&
-        (solver_settings.max_step <= 0 || solver_settings.max_step > s_.output_interval))
-      solver_settings.max_step = s_.output_interval;
-    CvodeIntegrator cvode(
-        n_, nz_, solver_settings,
-        [this](double tt, const double* x, double* xdot) {
-          return Guarded([&] { Derivatives(tt, x, xdot); });
-        },
-        [this](double tt, const double* x, double* g) {
-          return Guarded([&] { Roots(tt, x, g); });
-        });
-    cvode.Reset(t, x_.data());
-    const double tf = s_.stop_time;
-    while (t < tf - TimeTolerance(tf) && !Finished()) {
-      double t_event = NextEventTime(t);
-      if (t_event <= t + TimeTolerance(t)) {  // an event due now (a block asked for it)
-        ProcessEvent(t);
-        cvode.Reset(t, x_.data());
-        continue;
-      }
-      while (true) {
-        double tret = t;
-        int flag = cvode.Step(t_event, &tret);
-        if (callback_error_) std::rethrow_exception(callback_error_);
-        if (flag < 0)
-          throw SimulationError(
-              tret, "CVODE gave up with " + CvodeIntegrator::FlagName(flag) + Advice(flag));
-        bool at_event = flag == CV_TSTOP_RETURN || tret >= t_event - TimeTolerance(t_event);
-        if (at_event) tret = t_event;
-        bool is_root = flag == CV_ROOT_RETURN;
-        RecordInterpolated(tret, at_event || is_root,
-                           [&](double tg, double* out) { cvode.Interpolate(tg, out); });
-        if (callback_error_) std::rethrow_exception(callback_error_);
-        std::copy(cvode.state(), cvode.state() + n_, x_.begin());
-        CheckProgress(t, tret);
-        // CVODE's own step limit counts steps per call, and one-step mode makes every call one
-        // step: count them between output times here, as CVODE would in normal mode.
-        if (++steps_since_output_ > kMaxStepsPerOutput)
-          throw SimulationError(tret, "CVODE gave up with CV_TOO_MUCH_WORK: more than " +
-                                          std::to_string(kMaxStepsPerOutput) +
-                                          " steps without reaching the next output time (a "
-                                          "stiff problem for this solver, or a blow-up?)");
-        t = tret;
-        if (is_root) {
-          cvode.RootDirections(dirs_.data());
-          ev_.run().time = t;
-          ev_.run().x = x_.data();
-          ev_.CalcOutputs();
-          HandleRoots(t);
-          ProcessEvent(t);
-          cvode.Reset(t, x_.data());
-          break;
-        }
-        if (at_event) {
-          ProcessEvent(t);
-          cvode.Reset(t, x_.data());
-          break;
-        }
-        bool changed = ProcessStep(t);
-        CheckInterrupt(t);
-        if (Finished()) break;
-        if (changed) {
-          cvode.Reset(t, x_.data());
-          break;
-        }
-      }
-      CheckInterrupt(t);
-    }
-    stats_.steps = cvode.steps();
-    stats_.rhs_evaluations = cvode.rhs_evaluations();
-  }
-
-  static std::string Advice(int flag) {
-    switch (flag) {
-      case CV_TOO_MUCH_WORK:
-        return " (too many steps: the solution may blow up in finite time, or the problem is "
-               "stiff for the chosen solver)";
-      case CV_TOO_CLOSE:
-        return " (start and stop times too close)";
-      case CV_ERR_FAILURE:
-      case CV_CONV_FAILURE:
-        return " (the step size fell to the minimum: a singularity or a finite-time blow-up?)";
-      case CV_RHSFUNC_FAIL:
-      case CV_RTFUNC_FAIL:
-        return " (the right-hand side failed)";
-      default:
-        return "";
-    }
-  }
-
-  // ---- fixed step: RK4 and Euler ----
-  void FixedStep(double t, const double* x, double h, double* out) {
-    if (s_.solver == SolverKind::kEuler) {
-      Derivatives(t, x, k1_.data());
-      for (int i = 0; i < n_; ++i) out[i] = x[i] + h * k1_[i];
-      return;
-    }
-    Derivatives(t, x, k1_.data());
-    for (int i = 0; i < n_; ++i) stage_[i] = x[i] + 0.5 * h * k1_[i];
-    Derivatives(t + 0.5 * h, stage_.data(), k2_.data());
-    for (int i = 0; i < n_; ++i) stage_[i] = x[i] + 0.5 * h * k2_[i];
-    Derivatives(t + 0.5 * h, stage_.data(), k3_.data());
-    for (int i = 0; i < n_; ++i) stage_[i] = x[i] + h * k3_[i];
-    Derivatives(t + h, stage_.data(), k4_.data());
-    for (int i = 0; i < n_; ++i)
-      out[i] = x[i] + h / 6.0 * (k1_[i] + 2 * k2_[i] + 2 * k3_[i] + k4_[i]);
-  }
-
-  int StageEvaluations() const { return s_.solver == SolverKind::kEuler ? 1 : 4; }
-
-  // Signs of the zero-crossing functions at (t, x).
-  void ZeroCrossingsAt(double t, const double* x, std::vector<double>& g) {
+  // The ZC functions at (t, x), modes frozen.
+  void ZeroCrossingsAt(double t, const double* x, double* g) {
     if (nz_ == 0) return;
-    Roots(t, x, g.data());
-  }
-
-  static bool Crossed(double before, double after) {
-    return (before < 0 && after >= 0) || (before > 0 && after <= 0);
-  }
-
-  void RunFixedStep(double t) {
-    k1_.assign(n_, 0);
-    k2_.assign(n_, 0);
-    k3_.assign(n_, 0);
-    k4_.assign(n_, 0);
-    stage_.assign(n_, 0);
-    std::vector<double> x_new(n_), x_start(n_);
-    const double h = s_.step, tf = s_.stop_time, t0 = s_.start_time;
-    ZeroCrossingsAt(t, x_.data(), g_old_);
-    while (t < tf - TimeTolerance(tf) && !Finished()) {
-      double t_event = NextEventTime(t);
-      if (t_event <= t + TimeTolerance(t)) {
-        ProcessEvent(t);
-        ZeroCrossingsAt(t, x_.data(), g_old_);
-        continue;
-      }
-      // The next landing point: the fixed grid t0 + k*h, an event, or an output time.
-      long k = static_cast<long>(std::floor((t - t0) / h + 1e-9)) + 1;
-      double t_target = std::min(t0 + static_cast<double>(k) * h, t_event);
-      if (GridLeft() && GridTime(next_grid_) > t + TimeTolerance(t))
-        t_target = std::min(t_target, GridTime(next_grid_));
-      bool is_event = std::abs(t_target - t_event) <= TimeTolerance(t_event);
-      if (is_event) t_target = t_event;
-      x_start = x_;
-      FixedStep(t, x_start.data(), t_target - t, x_new.data());
-      ++stats_.steps;
-      stats_.rhs_evaluations += StageEvaluations();
-      ZeroCrossingsAt(t_target, x_new.data(), g_new_);
-      bool crossed = false;
-      for (int i = 0; i < nz_; ++i) crossed = crossed || Crossed(g_old_[i], g_new_[i]);
-      if (crossed) {
-        // Bisect the step for the first crossing, re-stepping from its start.
-        double lo = 0, hi = t_target - t;
-        std::vector<double> g_mid(nz_), x_mid(n_);
-        while (hi - lo > ZeroCrossingResolution(t) / 10) {
-          double mid = 0.5 * (lo + hi);
-          FixedStep(t, x_start.data(), mid, x_mid.data());
-          stats_.rhs_evaluations += StageEvaluations();
-          ZeroCrossingsAt(t + mid, x_mid.data(), g_mid);
-          bool any = false;
-          for (int i = 0; i < nz_; ++i) any = any || Crossed(g_old_[i], g_mid[i]);
-          if (any) {
-            hi = mid;
-          } else {
-            lo = mid;
-          }
-        }
-        double t_root = t + hi;
-        FixedStep(t, x_start.data(), hi, x_.data());
-        ZeroCrossingsAt(t_root, x_.data(), g_new_);
-        for (int i = 0; i < nz_; ++i)
-          dirs_[i] = Crossed(g_old_[i], g_new_[i]) ? (g_new_[i] > g_old_[i] ? 1 : -1) : 0;
-        RecordInterpolated(t_root, true, [&](double tg, double* out) {
-          FixedStep(t, x_start.data(), tg - t, out);
-        });
-        t = t_root;
-        ev_.run().time = t;
-        ev_.run().x = x_.data();
-        ev_.CalcOutputs();
-        HandleRoots(t);
-        ProcessEvent(t);
-      } else {
-        x_ = x_new;
-        CheckProgress(t, t_target);
-        t = t_target;
-        if (is_event) {
-          ProcessEvent(t);
-        } else {
-          ProcessStep(t);
-        }
-      }
-      ZeroCrossingsAt(t, x_.data(), g_old_);
-      CheckInterrupt(t);
-    }
+    EvaluateMinor(t, x);
+    ev_.CalcZeroCrossings(g);
   }
 
   void Finish(std::chrono::steady_clock::time_point wall_start) {
     stats_.final_time = stats_.stopped_by_block ? stop_time_ : ev_.run().time;
     stats_.wall_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-    if (recorder_) recorder_->Flush();
+    if (stepper_) {
+      stats_.steps = stepper_->steps();
+      stats_.rhs_evaluations = stepper_->rhs_evaluations();
+    }
+    ev_.run().dense_output = nullptr;
+    for (RecordSink* sink : sinks_) sink->Flush();
   }
 
   CompiledDiagram& cd_;
   SimulationSettings s_;
   RunOptions options_;
   Evaluator ev_;
+  OutputGrid grid_;
+  SampleClock clock_;
+  CrossingLocator locator_;
   std::unique_ptr<Recorder> recorder_;
+  std::vector<RecordSink*> sinks_;
+  std::unique_ptr<Stepper> stepper_;
   SimulationStats stats_;
   int n_ = 1, nz_ = 0;
-  std::vector<double> x_, xtmp_, g_old_, g_new_;
+  double t_ = 0;
+  std::vector<double> x_, xtmp_, xdot_, g_, g_step_end_;
   std::vector<int> dirs_;
-  std::vector<long> next_hit_;
-  std::vector<double> k1_, k2_, k3_, k4_, stage_;
-  long next_grid_ = 0, last_grid_ = 0;
   double max_step_ = kInfinity;
+  double check_spacing_ = kInfinity;
   double stop_time_ = 0;
   double last_crossing_ = -kInfinity;
   int consecutive_crossings_ = 0;
   int stalled_steps_ = 0;
-  static constexpr long kMaxStepsPerOutput = 100000;  // CVodeSetMaxNumSteps in normal mode
-  long steps_since_output_ = 0;
-  std::exception_ptr callback_error_;
+  int due_events_in_a_row_ = 0;
+  long rows_since_check_ = 0;
 };
 
 Simulator::Simulator(CompiledDiagram& cd, RunOptions options)

@@ -1,16 +1,19 @@
-// The solver loop: integrates a compiled diagram from start_time to stop_time, landing exactly
-// on time events (sample hits, block time events, the stop time), locating state events with
-// CVODE's root finding (or bisection for the fixed-step solvers), switching modes there and
-// restarting the integrator, and recording the Scopes on the output grid.
+// Runs a compiled diagram from start_time to stop_time: one event loop over a Stepper (CVODE's
+// bdf and adams, or fixed-step rk4 and euler), landing exactly on time events (sample hits,
+// block time events, the stop time), locating state events on the stepper's dense output,
+// switching modes there and restarting the stepper, and recording the Scopes on the output
+// grid (docs/engine.md).
 #pragma once
 
 #include <csignal>
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "engine/compiled_diagram.h"
 #include "engine/evaluator.h"
+#include "engine/record_sink.h"
 #include "engine/recorder.h"
 
 namespace wiresim {
@@ -34,6 +37,9 @@ struct RunOptions {
   std::function<void(double)> progress;
   // Set asynchronously (SIGINT, SIGTERM): the run stops at the next step, keeping its rows.
   const volatile std::sig_atomic_t* interrupt = nullptr;
+  // More places for the rows, besides the CSV files (which `record` controls): a sweep or the
+  // Python bindings keep Scope data in memory. Not owned; they must outlive the run.
+  std::vector<RecordSink*> extra_sinks;
 };
 
 // The run was interrupted by a signal; rows up to `time_sec` are on disk.
