@@ -60,6 +60,9 @@ target_link_libraries(wiresim PRIVATE wiresim_blocks wiresim_engine wiresim_anal
 if(TARGET CLI11::CLI11)
   target_link_libraries(wiresim PRIVATE CLI11::CLI11)
 endif()
+# `wiresim schema` writes JSON with nlohmann/json (header-only).
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(wiresim PRIVATE nlohmann_json::nlohmann_json)
 
 if(WIRESIM_BUILD_TESTS)
   enable_testing()
@@ -74,6 +77,16 @@ if(WIRESIM_BUILD_TESTS)
     WIRESIM_BINARY="$<TARGET_FILE:wiresim>")
   add_dependencies(wiresim_tests wiresim)
   gtest_discover_tests(wiresim_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# Python-side checks use Debian's interpreter, which sees Debian's python3-* packages.
+if(WIRESIM_BUILD_TESTS)
+  find_program(WIRESIM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(WIRESIM_PYTHON3 NAMES python3)
+  add_test(NAME SchemaValidation.RepositoryFilesAndWrongOnes
+           COMMAND ${WIRESIM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/schema_validation.py
+                   ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(SchemaValidation.RepositoryFilesAndWrongOnes PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 if(WIRESIM_BUILD_BENCH)

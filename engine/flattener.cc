@@ -182,8 +182,7 @@ class Flattener {
     std::vector<BlockOverride> deeper;
     for (const BlockOverride& o : sets) {
       const bool own_param = info->FindParam(o.path) != nullptr;
-      if (o.path.find('.') == std::string::npos &&
-          (own_param || entry.type != kSubsystemType)) {
+      if (o.path.find('.') == std::string::npos && (own_param || entry.type != kSubsystemType)) {
         CheckParamName(*info, entry, o.path, o.loc);
         params.Set(YNode::Scalar(o.path, false, o.loc), o.value);
       } else if (entry.type == kSubsystemType) {
@@ -321,7 +320,7 @@ class Flattener {
         break;
       }
       case ParamKind::kText:
-        bp->SetText(spec.name, RequireScalar(*node, what));
+        bp->SetText(spec.name, RequireChoice(spec, *node, RequireScalar(*node, what), what));
         break;
       case ParamKind::kNamesOrCount:
         bp->SetNames(spec.name, NamesOrCount(*node, what, ws));
@@ -331,6 +330,17 @@ class Flattener {
         bp->SetMapping(spec.name, *node);
         break;
     }
+  }
+
+  // A text parameter with a list of choices takes one of them, written exactly.
+  static std::string RequireChoice(const ParamSpec& spec, const YNode& node, std::string text,
+                                   const std::string& what) {
+    if (spec.choices.empty()) return text;
+    for (const std::string& c : spec.choices)
+      if (c == text) return text;
+    std::string known;
+    for (const std::string& c : spec.choices) known += (known.empty() ? "'" : ", '") + c + "'";
+    throw DiagramError(node.loc(), what + ": '" + text + "' is not one of " + known);
   }
 
   static void CheckShape(const ParamSpec& spec, const Value& v, const YNode& node,

@@ -36,6 +36,9 @@ struct ParamSpec {
   std::string unit;  // "s", "rad/s", "" for none
   std::string description;
   bool allow_non_finite = false;  // .inf allowed (limits)
+  // kText only: the texts allowed (a mode or a method); empty allows any text. The compiler
+  // rejects any other text, located; `wiresim schema` lists them as an enumeration.
+  std::vector<std::string> choices = {};
 };
 
 // The evaluated parameters of one block, as its constructor sees them.

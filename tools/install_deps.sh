@@ -2,7 +2,8 @@
 # Installs the Debian packages wiresim needs, if any is missing. Run as root (or with sudo).
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libmuparser-dev
-          libcli11-dev liblapack-dev libgtest-dev libbenchmark-dev gnuplot-nox)
+          libcli11-dev liblapack-dev libgtest-dev libbenchmark-dev gnuplot-nox
+          nlohmann-json3-dev python3-jsonschema python3-yaml)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

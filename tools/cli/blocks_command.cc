@@ -34,6 +34,13 @@ std::string KindName(ParamKind k) {
   return "?";
 }
 
+// The kind as the catalogue prints it; a text with choices lists them ("text: a | b").
+std::string KindText(const ParamSpec& p) {
+  std::string kind = KindName(p.kind);
+  for (size_t i = 0; i < p.choices.size(); ++i) kind += (i ? " | " : ": ") + p.choices[i];
+  return kind;
+}
+
 std::string DefaultText(const ParamSpec& p) {
   if (p.required) return "required";
   if (p.default_value.empty()) return "optional";
@@ -64,7 +71,7 @@ void PrintMarkdown(const BlockTypeInfo& info, std::ostream& out) {
   if (!info.params.empty()) {
     out << "| parameter | kind | default | unit | meaning |\n|---|---|---|---|---|\n";
     for (const ParamSpec& p : info.params)
-      out << "| `" << p.name << "` | " << KindName(p.kind) << " | `" << Escape(DefaultText(p))
+      out << "| `" << p.name << "` | " << Escape(KindText(p)) << " | `" << Escape(DefaultText(p))
           << "` | " << (p.unit.empty() ? "" : Escape(p.unit)) << " | " << Escape(p.description)
           << " |\n";
     out << "\n";
@@ -84,7 +91,7 @@ void PrintDetail(const BlockTypeInfo& info) {
   ports("outputs", info.outputs, false);
   std::cout << "parameters:" << (info.params.empty() ? " none" : "") << "\n";
   for (const ParamSpec& p : info.params)
-    std::cout << "  " << p.name << " (" << KindName(p.kind) << ", " << DefaultText(p)
+    std::cout << "  " << p.name << " (" << KindText(p) << ", " << DefaultText(p)
               << (p.unit.empty() ? "" : ", " + p.unit) << ")  " << p.description << "\n";
 }
 

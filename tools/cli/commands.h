@@ -27,6 +27,8 @@ struct LqrArgs {
   std::optional<double> r;
 };
 int Lqr(const LqrArgs& args);
+// The JSON Schema of the diagram file (or, with `sweep`, of the sweep file) on stdout.
+int Schema(bool sweep);
 
 // Prints a DiagramError as FILE:LINE:COL: error: MESSAGE and returns 2.
 int ReportDiagramError(const std::exception& e);

@@ -64,6 +64,11 @@ int main(int argc, char** argv) {
       ->expected(5);
   lqr->add_option("--r", lqr_args.r, "weight on Va^2");
 
+  bool sweep_schema = false;
+  CLI::App* schema =
+      app.add_subcommand("schema", "the JSON Schema of the diagram file, for editors");
+  schema->add_flag("--sweep", sweep_schema, "the schema of the sweep file instead");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -81,5 +86,6 @@ int main(int argc, char** argv) {
   if (blocks->parsed()) return Blocks(type, markdown);
   if (linearize->parsed()) return Linearize(diagram, sets, tf);
   if (lqr->parsed()) return Lqr(lqr_args);
+  if (schema->parsed()) return Schema(sweep_schema);
   return 2;
 }
