@@ -377,9 +377,9 @@ WIRESIM_REGISTER_BLOCK(AbsInfo);
 //   in --> [Sign] --> out   (inherited width)
 //
 // ZC: one function per element, g = u; the output is the mode. At a major step the mode is
-// the input's sign (0 for an input exactly at zero, which then takes its mode from the next
-// step), except right after a located crossing, where an input exactly at zero keeps the mode
-// the crossing's direction gave it.
+// the input's sign (0 for an input exactly at zero), except right after a located crossing,
+// where an input exactly at zero keeps the mode the crossing's direction gave it. At the start
+// the engine hands an input exactly at zero such a crossing, in the direction it leaves.
 class Sign : public Block {
  public:
   explicit Sign(const BlockParams& params) : zero_crossing_(params.Bool("zero_crossing")) {
@@ -451,7 +451,7 @@ BlockTypeInfo SignInfo() {
           "-1, 0 or 1 as its input is negative, zero or positive, elementwise. ZC at u = 0: "
           "while the solver integrates the output is frozen at its value of the last major "
           "step, and it changes at the located crossing. An input that starts at exactly zero "
-          "gives 0, then takes its sign from the first step after.",
+          "gives 0 at the start instant only, then the sign of the side it leaves towards.",
           {ZeroCrossingParam()},
           {{"in", "inherited", "yes", "u"}},
           {{"out", "width of in", "", "sgn(u)"}},

@@ -168,6 +168,8 @@ WIRESIM_REGISTER_BLOCK(RampInfo);
 //
 //   Sine --> out   (width 1)
 class Sine : public Block {
+  static constexpr double kQuarterTurn = 1.5707963267948966;  // a quarter of 2 pi rad
+
  public:
   explicit Sine(const BlockParams& params)
       : amplitude_(FiniteScalar(params, "amplitude")),
@@ -176,6 +178,9 @@ class Sine : public Block {
         bias_(FiniteScalar(params, "bias")) {
     DeclareOutput("out", 1);
     DeclareSampleTime(SampleTime::Continuous());
+    // The signal's time scale bounds the step (docs/user-guide.md, Accuracy):
+    // a quarter period, so that the sine cannot change sign twice within one step.
+    if (frequency_ != 0 && amplitude_ != 0) DeclareMaxStep(kQuarterTurn / std::abs(frequency_));
   }
 
   void CalcOutputs(Context& ctx) override {
@@ -189,7 +194,8 @@ class Sine : public Block {
 BlockTypeInfo SineInfo() {
   return {"Sine",
           "Sources",
-          "Outputs `bias + amplitude*sin(frequency*t + phase)`.",
+          "Outputs `bias + amplitude*sin(frequency*t + phase)`. The variable-step solvers' "
+          "step is at most a quarter period, so that no zero of the sine is stepped over.",
           {{"amplitude", ParamKind::kScalar, "1", false, "", "peak deviation from the bias"},
            {"frequency", ParamKind::kScalar, "1", false, "rad/s", "angular frequency"},
            {"phase", ParamKind::kScalar, "0", false, "rad", "phase at t = 0"},
@@ -246,7 +252,8 @@ class UniformNoise : public Block {
     int width = params.Integer("width");
     // At most 1e8, as for every port: 1e9 allocated 8 GB here before the width check.
     if (width < 1 || width > 100000000)
-      throw ParamError("width", "must be a whole number from 1 to 1e8, got " + std::to_string(width));
+      throw ParamError("width",
+                       "must be a whole number from 1 to 1e8, got " + std::to_string(width));
     held_.assign(static_cast<size_t>(width), 0.0);
     DeclareOutput("out", width);
     DeclareSampleTime(SampleTime::Discrete(params.Scalar("sample_time"), 0, "sample_time"));

@@ -23,6 +23,7 @@ CvodeStepper::CvodeStepper(const SimulationSettings& s, int num_states, double m
               return 0;
             } catch (const NonFiniteDerivative&) {
               if (!non_finite_) non_finite_ = std::current_exception();
+              segment_non_finite_ = std::current_exception();
               return 1;  // recoverable: CVODE retries with a smaller step
             } catch (...) {
               if (!callback_error_) callback_error_ = std::current_exception();
@@ -35,6 +36,7 @@ void CvodeStepper::Reset(double t, const double* x) {
   cvode_.Reset(t, x);
   t_begin_ = t_end_ = t;
   steps_since_output_ = 0;
+  segment_non_finite_ = nullptr;
 }
 
 void CvodeStepper::RethrowCallbackError() {

@@ -23,6 +23,7 @@ class CvodeStepper : public Stepper {
   void OutputReached() override { steps_since_output_ = 0; }
   long steps() const override { return cvode_.steps(); }
   long rhs_evaluations() const override { return cvode_.rhs_evaluations(); }
+  std::exception_ptr recent_failure() const override { return segment_non_finite_; }
 
   // CVODE's own limit counts steps per call, and one-step mode makes every call one step:
   // they are counted here between output rows and restarts, as CVODE would in normal mode.
@@ -35,7 +36,8 @@ class CvodeStepper : public Stepper {
 
   Rhs rhs_;
   std::exception_ptr callback_error_;
-  std::exception_ptr non_finite_;  // the last non-finite derivative CVODE stepped back from
+  std::exception_ptr non_finite_;          // the last non-finite derivative CVODE stepped back from
+  std::exception_ptr segment_non_finite_;  // the same, since the last restart
   CvodeIntegrator cvode_;
   double t_begin_ = 0, t_end_ = 0;
   long steps_since_output_ = 0;

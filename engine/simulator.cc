@@ -387,7 +387,9 @@ class Simulator::Impl {
         throw SimulationError(
             t_after, DescribeState(i) + " is " + FormatDouble(x[i]) + " (a finite-time blow-up?)");
     if (t_after - t_before <= 4 * TimeTolerance(t_after)) {
-      if (++stalled_steps_ > 1000)
+      if (++stalled_steps_ > 1000 && stepper_->recent_failure())
+        std::rethrow_exception(stepper_->recent_failure());
+      if (stalled_steps_ > 1000)
         throw SimulationError(t_after,
                               "the step size fell below the time resolution (a "
                               "singularity or a finite-time blow-up?)");

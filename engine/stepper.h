@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <exception>
 #include <functional>
 #include <memory>
 
@@ -53,6 +54,9 @@ class Stepper : public DenseOutput {
   virtual void OutputReached() {}
   virtual long steps() const = 0;
   virtual long rhs_evaluations() const = 0;
+  // A failure the method recovered from since its last restart (a non-finite derivative at a
+  // trial point), or null: the likely cause when the steps then shrink to nothing.
+  virtual std::exception_ptr recent_failure() const { return nullptr; }
 };
 
 // The stepper of `s.solver` for `num_states` states; `max_step` bounds the variable-step
