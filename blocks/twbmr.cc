@@ -253,7 +253,8 @@ BlockTypeInfo SlidingModeInfo() {
       "the sliding surface, `ueq` the equivalent control. With boundary > 0, sgn(s) is replaced "
       "by sat(s/boundary), a boundary layer that removes chattering (and the zero crossing). "
       "With boundary 0, sgn is ZC: frozen while the solver integrates, changed at the located "
-      "crossing; sgn(0) = 0 until the first step after.";
+      "crossing; an s exactly 0 at the start gives sgn 0 at that instant only, then the sign of "
+      "the side it leaves towards.";
   info.params = {
       {"gain", ParamKind::kScalar, "", true, "", "switching gain, in the units of u", false},
       {"boundary", ParamKind::kScalar, "0", false, "",
