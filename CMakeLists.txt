@@ -87,6 +87,10 @@ if(WIRESIM_BUILD_TESTS)
            COMMAND ${WIRESIM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/schema_validation.py
                    ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(SchemaValidation.RepositoryFilesAndWrongOnes PROPERTIES SKIP_RETURN_CODE 77)
+  add_test(NAME Plot.Figure5PngAndSvgWithNoScript
+           COMMAND ${WIRESIM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/plot_test.py
+                   $<TARGET_FILE:wiresim> ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(Plot.Figure5PngAndSvgWithNoScript PROPERTIES SKIP_RETURN_CODE 77)
 endif()
 
 if(WIRESIM_BUILD_BENCH)

@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libmuparser-dev
           libcli11-dev liblapack-dev libgtest-dev libbenchmark-dev gnuplot-nox
-          nlohmann-json3-dev python3-jsonschema python3-yaml)
+          nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

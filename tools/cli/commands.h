@@ -15,6 +15,7 @@ struct RunArgs {
   std::optional<double> stop_time, rel_tol, abs_tol;
   std::optional<std::string> solver;
   bool quiet = false;
+  bool plot = false;  // then `wiresim plot` on the output directory
 };
 
 int Run(const RunArgs& args);
@@ -29,6 +30,8 @@ struct LqrArgs {
 int Lqr(const LqrArgs& args);
 // The JSON Schema of the diagram file (or, with `sweep`, of the sweep file) on stdout.
 int Schema(bool sweep);
+// One PNG and one SVG per Scope CSV of a run directory, through gnuplot.
+int Plot(const std::string& dir);
 
 // Prints a DiagramError as FILE:LINE:COL: error: MESSAGE and returns 2.
 int ReportDiagramError(const std::exception& e);

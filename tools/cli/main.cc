@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   run->add_option("--rel-tol", run_args.rel_tol, "override simulation.rel_tol");
   run->add_option("--abs-tol", run_args.abs_tol, "override simulation.abs_tol");
   run->add_flag("-q,--quiet", run_args.quiet, "no progress bar, no summary");
+  run->add_flag("--plot", run_args.plot, "then draw every Scope CSV (as wiresim plot DIR)");
 
   std::string diagram;
   std::vector<std::string> sets;
@@ -69,6 +70,11 @@ int main(int argc, char** argv) {
       app.add_subcommand("schema", "the JSON Schema of the diagram file, for editors");
   schema->add_flag("--sweep", sweep_schema, "the schema of the sweep file instead");
 
+  std::string run_dir;
+  CLI::App* plot = app.add_subcommand(
+      "plot", "draw every Scope CSV of a run directory: DIR/<scope>.png and .svg (gnuplot)");
+  plot->add_option("dir", run_dir, "the run's output directory")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -87,5 +93,6 @@ int main(int argc, char** argv) {
   if (linearize->parsed()) return Linearize(diagram, sets, tf);
   if (lqr->parsed()) return Lqr(lqr_args);
   if (schema->parsed()) return Schema(sweep_schema);
+  if (plot->parsed()) return Plot(run_dir);
   return 2;
 }

@@ -133,7 +133,7 @@ int Run(const RunArgs& args) {
               << " s wall; " << sim->output_files().size() << " CSV file"
               << (sim->output_files().size() == 1 ? "" : "s") << " in " << args.output_dir << "\n";
   }
-  return 0;
+  return args.plot ? Plot(args.output_dir) : 0;
 }
 
 }  // namespace wiresim::cli
