@@ -1,5 +1,5 @@
 // The Discrete family: ZeroOrderHold and UnitDelay, each at its own sample time (hits at
-// k * sample_time). Both are elementwise on vectors.
+// k * sample_time), and Memory, which delays by one major step. All are elementwise on vectors.
 
 #include <algorithm>
 #include <memory>
@@ -158,9 +158,83 @@ BlockTypeInfo UnitDelayInfo() {
   return info;
 }
 
+// ---- Memory ----
+//
+//   in (inherited; not feedthrough) -> [ one major step ] -> out (width of `initial` if a
+//   vector, else inherited; width 1 when nothing else decides)
+//
+// Simulink's Memory block: the output is the input at the previous major step (the previous
+// accepted solver step or event), `initial` until the first has passed. Between major steps
+// (the solver's trial evaluations) it holds the input of the last one, so within a step the
+// right-hand side sees a constant; the output jumps at each major step.
+class Memory : public Block {
+ public:
+  explicit Memory(const BlockParams& p) {
+    const Value& v = p.Numeric("initial");
+    if (v.is_matrix())
+      throw ParamError("initial", "expected a scalar or a vector, got " + v.ShapeName());
+    scalar_initial_ = v.is_scalar();
+    initial_ = v.vector();
+    DeclareInput("in", kInheritedWidth, /*direct_feedthrough=*/false);
+    DeclareOutput("out", scalar_initial_ ? kInheritedWidth : static_cast<int>(initial_.size()));
+    DeclareSampleTime(SampleTime::Continuous());
+  }
+
+  void PropagateWidths(WidthContext& ctx) override {
+    PropagateElementwise(ctx);
+    if (ctx.stage() == WidthContext::Stage::kDefault && ctx.output_width(0) == kInheritedWidth) {
+      ctx.SetOutputWidth(0, 1);
+      if (ctx.input_width(0) == kInheritedWidth) ctx.SetInputWidth(0, 1);
+    }
+  }
+
+  void Setup() override { held_.assign(ResolvedWidth(*this, "Memory"), 0.0); }
+
+  void Start(Context& /*ctx*/) override {
+    for (size_t i = 0; i < held_.size(); ++i)
+      held_[i] = initial_[scalar_initial_ ? 0 : static_cast<Eigen::Index>(i)];
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::copy(held_.begin(), held_.end(), ctx.output(0).begin());
+  }
+
+  // After every major step's outputs: this step's input is the next step's output.
+  void CompleteMajorStep(Context& ctx) override {
+    std::span<const double> u = ctx.input(0);
+    for (size_t i = 0; i < held_.size(); ++i) held_[i] = u[u.size() == 1 ? 0 : i];
+  }
+
+ private:
+  Eigen::VectorXd initial_;
+  bool scalar_initial_ = true;
+  std::vector<double> held_;
+};
+
+BlockTypeInfo MemoryInfo() {
+  BlockTypeInfo info;
+  info.name = "Memory";
+  info.family = "Discrete";
+  info.description =
+      "Simulink's Memory block: the output is the input at the previous major step (the "
+      "previous accepted solver step or event), `initial` until the first major step has "
+      "passed, and constant between major steps. The input is not direct feedthrough, so a "
+      "Memory breaks an algebraic loop. Elementwise; the width is that of `initial` when it is "
+      "a vector, else inherited, and 1 when nothing else decides.";
+  info.params = {
+      {"initial", ParamKind::kNumeric, "0", false, "",
+       "output until the first major step has passed: a scalar or a vector"},
+  };
+  info.inputs = {{"in", "inherited", "no", "u"}};
+  info.outputs = {{"out", "width of initial, or inherited", "", "u at the previous major step"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<Memory>(p); };
+  return info;
+}
+
 }  // namespace
 
 WIRESIM_REGISTER_BLOCK(ZeroOrderHoldInfo);
 WIRESIM_REGISTER_BLOCK(UnitDelayInfo);
+WIRESIM_REGISTER_BLOCK(MemoryInfo);
 
 }  // namespace wiresim

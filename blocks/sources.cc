@@ -1,12 +1,10 @@
 // The Sources family of blocks.md: blocks with no inputs that produce a signal from the
 // parameters and the time alone.
 //
-//   Constant, Step, Ramp, Sine, Clock, UniformNoise
+//   Constant, Step, Ramp, Sine, Clock (the random sources are in noise.cc)
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <memory>
-#include <random>
 #include <span>
 #include <string>
 #include <vector>
@@ -230,81 +228,6 @@ BlockTypeInfo ClockInfo() {
 }
 WIRESIM_REGISTER_BLOCK(ClockInfo);
 
-// UniformNoise: a new draw from [minimum, maximum) at every sample hit, held in between.
-//
-//   UniformNoise --> out   (width `width`)
-//
-// The draws are specified bit for bit (blocks.md): std::mt19937_64 seeded with `seed`, each
-// draw minimum + (maximum - minimum) * (b >> 11) * 2^-53 from one 64-bit output b, `width`
-// draws per hit, element 1 first. Start re-seeds, so every run gives the same sequence.
-class UniformNoise : public Block {
- public:
-  explicit UniformNoise(const BlockParams& params)
-      : minimum_(FiniteScalar(params, "minimum")), maximum_(FiniteScalar(params, "maximum")) {
-    if (minimum_ > maximum_)
-      throw ParamError("maximum", "must be at least minimum (" + FormatDouble(minimum_) +
-                                      "), got " + FormatDouble(maximum_));
-    double seed = params.Scalar("seed");
-    // Whole numbers in [0, 2^64): every double there is exact, and converts without loss.
-    if (!std::isfinite(seed) || seed < 0 || seed != std::floor(seed) || seed >= 0x1p64)
-      throw ParamError("seed", "must be a non-negative whole number, got " + FormatDouble(seed));
-    seed_ = static_cast<std::uint64_t>(seed);
-    int width = params.Integer("width");
-    // At most 1e8, as for every port: 1e9 allocated 8 GB here before the width check.
-    if (width < 1 || width > 100000000)
-      throw ParamError("width",
-                       "must be a whole number from 1 to 1e8, got " + std::to_string(width));
-    held_.assign(static_cast<size_t>(width), 0.0);
-    DeclareOutput("out", width);
-    DeclareSampleTime(SampleTime::Discrete(params.Scalar("sample_time"), 0, "sample_time"));
-  }
-
-  void Start(Context& /*ctx*/) override {
-    generator_.seed(seed_);
-    last_hit_sec_ = std::nan("");
-    std::fill(held_.begin(), held_.end(), 0.0);
-  }
-
-  void OnSampleHit(Context& ctx) override {
-    if (ctx.time() == last_hit_sec_) return;  // one draw per hit, however often asked
-    last_hit_sec_ = ctx.time();
-    for (double& x : held_) {
-      std::uint64_t b = generator_();
-      x = minimum_ + (maximum_ - minimum_) * static_cast<double>(b >> 11) * 0x1p-53;
-    }
-  }
-
-  void CalcOutputs(Context& ctx) override {
-    std::span<double> y = ctx.output(0);
-    for (size_t i = 0; i < y.size(); ++i) y[i] = held_[i];
-  }
-
- private:
-  const double minimum_, maximum_;
-  std::uint64_t seed_ = 0;
-  std::mt19937_64 generator_;
-  std::vector<double> held_;
-  double last_hit_sec_ = 0;
-};
-
-BlockTypeInfo UniformNoiseInfo() {
-  return {"UniformNoise",
-          "Sources",
-          "A new draw from [minimum, maximum) at every sample hit k*sample_time, held in "
-          "between. The sequence is the same on every platform: std::mt19937_64 seeded with "
-          "`seed`, each draw minimum + (maximum - minimum) * (b >> 11) * 2^-53 from one 64-bit "
-          "output b, `width` draws per hit, element 1 first.",
-          {{"minimum", ParamKind::kScalar, "-1", false, "", "lower end of the range (included)"},
-           {"maximum", ParamKind::kScalar, "1", false, "", "upper end of the range (excluded)"},
-           {"seed", ParamKind::kScalar, "0", false, "",
-            "seed of the generator, a non-negative whole number"},
-           {"sample_time", ParamKind::kScalar, "0.1", false, "s", "time between draws"},
-           {"width", ParamKind::kInteger, "1", false, "", "number of independent draws per hit"}},
-          {},
-          {{"out", "width", "", "the held draws"}},
-          [](const BlockParams& p) { return std::make_unique<UniformNoise>(p); }};
-}
-WIRESIM_REGISTER_BLOCK(UniformNoiseInfo);
 
 }  // namespace
 }  // namespace wiresim

@@ -1,0 +1,262 @@
+// The discrete controllers of blocks.md version 2: DiscreteIntegrator and DiscretePID, each at
+// its own sample time (hits at k * sample_time, period T). Both compute their output at a hit
+// from the state of that hit (and, where the method has feedthrough, the input of that
+// instant), hold it until the next hit, and move the state on after every block's outputs at
+// the hit (UpdateDiscrete).
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/block.h"
+#include "engine/block_registry.h"
+#include "engine/params.h"
+#include "engine/value.h"
+
+namespace wiresim {
+namespace {
+
+// Reads `upper` and `lower` (infinite allowed), lower <= upper.
+void ReadLimits(const BlockParams& p, double* lower, double* upper) {
+  *upper = p.Scalar("upper");
+  *lower = p.Scalar("lower");
+  if (*upper == -kInfinity) throw ParamError("upper", "the upper limit must not be -.inf");
+  if (*lower == kInfinity) throw ParamError("lower", "the lower limit must not be .inf");
+  if (*lower > *upper)
+    throw ParamError("lower", "the lower limit " + FormatDouble(*lower) +
+                                  " is above the upper limit " + FormatDouble(*upper));
+}
+
+std::vector<ParamSpec> LimitParams() {
+  return {{"upper", ParamKind::kScalar, ".inf", false, "", "upper limit", true},
+          {"lower", ParamKind::kScalar, "-.inf", false, "", "lower limit", true}};
+}
+
+ParamSpec SampleTimeParam() {
+  return {"sample_time", ParamKind::kScalar, "", true, "s", "the sampling period T, > 0"};
+}
+
+// ---- DiscreteIntegrator ----
+//
+//   in (inherited; feedthrough for backward_euler and trapezoidal) -> [ K T / (z - 1) ... ]
+//   -> out (width of `initial` if a vector, else inherited; 1 when nothing else decides)
+//
+// With y(0) = initial at the first hit and y clamped to [lower, upper] at every hit:
+//   forward_euler:  y(n) = y(n-1) + K T u(n-1)
+//   backward_euler: y(n) = y(n-1) + K T u(n)
+//   trapezoidal:    y(n) = y(n-1) + K T (u(n) + u(n-1)) / 2
+class DiscreteIntegrator : public Block {
+ public:
+  enum class Method { kForwardEuler, kBackwardEuler, kTrapezoidal };
+
+  explicit DiscreteIntegrator(const BlockParams& p) : gain_(p.Scalar("gain")) {
+    const std::string& m = p.Text("method");
+    if (m == "forward_euler") {
+      method_ = Method::kForwardEuler;
+    } else if (m == "backward_euler") {
+      method_ = Method::kBackwardEuler;
+    } else if (m == "trapezoidal") {
+      method_ = Method::kTrapezoidal;
+    } else {
+      throw ParamError("method", "unknown method '" + m +
+                                     "' (known: forward_euler, backward_euler, trapezoidal)");
+    }
+    if (!std::isfinite(gain_)) throw ParamError("gain", "must be finite");
+    ReadLimits(p, &lower_, &upper_);
+    const Value& v = p.Numeric("initial");
+    if (v.is_matrix())
+      throw ParamError("initial", "expected a scalar or a vector, got " + v.ShapeName());
+    scalar_initial_ = v.is_scalar();
+    initial_ = v.vector();
+    const SampleTime st = SampleTime::Discrete(p.Scalar("sample_time"), 0, "sample_time");
+    period_ = st.period_sec;
+    DeclareSampleTime(st);
+    DeclareInput("in", kInheritedWidth, method_ != Method::kForwardEuler);
+    DeclareOutput("out", scalar_initial_ ? kInheritedWidth : static_cast<int>(initial_.size()));
+  }
+
+  void PropagateWidths(WidthContext& ctx) override {
+    PropagateElementwise(ctx);
+    if (ctx.stage() == WidthContext::Stage::kDefault && ctx.output_width(0) == kInheritedWidth) {
+      ctx.SetOutputWidth(0, 1);
+      if (ctx.input_width(0) == kInheritedWidth) ctx.SetInputWidth(0, 1);
+    }
+  }
+
+  void Setup() override {
+    const size_t w = static_cast<size_t>(outputs().at(0).width);
+    y_.assign(w, 0.0);
+    y_prev_.assign(w, 0.0);
+    u_prev_.assign(w, 0.0);
+  }
+
+  void Start(Context& /*ctx*/) override {
+    for (size_t i = 0; i < y_.size(); ++i)
+      y_[i] =
+          std::clamp(initial_[scalar_initial_ ? 0 : static_cast<Eigen::Index>(i)], lower_, upper_);
+    y_prev_ = y_;
+    std::fill(u_prev_.begin(), u_prev_.end(), 0.0);
+    first_hit_ = true;
+  }
+
+  // At a hit, y(n) from y(n-1) and the inputs: a pure function of them, so that evaluating the
+  // hit again (an algebraic loop's iterations, a repeated major pass) gives the same value.
+  void CalcOutputs(Context& ctx) override {
+    if (ctx.is_sample_hit() && !first_hit_) Advance(ctx);
+    std::copy(y_.begin(), y_.end(), ctx.output(0).begin());
+  }
+
+  // The hit is over: y(n) and u(n) become the previous ones.
+  void UpdateDiscrete(Context& ctx) override {
+    std::span<const double> u = ctx.input(0);
+    for (size_t i = 0; i < u_prev_.size(); ++i) u_prev_[i] = u[u.size() == 1 ? 0 : i];
+    y_prev_ = y_;
+    first_hit_ = false;
+  }
+
+ private:
+  void Advance(const Context& ctx) {
+    // Forward Euler reads no input at the hit: it is not feedthrough, and may not be computed.
+    std::span<const double> u =
+        method_ == Method::kForwardEuler ? std::span<const double>() : ctx.input(0);
+    const double kt = gain_ * period_;
+    for (size_t i = 0; i < y_.size(); ++i) {
+      const double un = u.empty() ? 0 : u[u.size() == 1 ? 0 : i];
+      double increment = 0;
+      switch (method_) {
+        case Method::kForwardEuler:
+          increment = kt * u_prev_[i];
+          break;
+        case Method::kBackwardEuler:
+          increment = kt * un;
+          break;
+        case Method::kTrapezoidal:
+          increment = kt * (un + u_prev_[i]) / 2;
+          break;
+      }
+      y_[i] = std::clamp(y_prev_[i] + increment, lower_, upper_);
+    }
+  }
+
+  Method method_ = Method::kForwardEuler;
+  double gain_, lower_ = -kInfinity, upper_ = kInfinity, period_ = 1;
+  Eigen::VectorXd initial_;
+  bool scalar_initial_ = true;
+  std::vector<double> y_, y_prev_, u_prev_;
+  bool first_hit_ = true;
+};
+
+BlockTypeInfo DiscreteIntegratorInfo() {
+  BlockTypeInfo info;
+  info.name = "DiscreteIntegrator";
+  info.family = "Discrete";
+  info.description =
+      "Simulink's Discrete-Time Integrator at the hits k*T (T = sample_time), elementwise: "
+      "y(0) = initial at the first hit, then forward_euler y(n) = y(n-1) + K T u(n-1), "
+      "backward_euler y(n) = y(n-1) + K T u(n), trapezoidal y(n) = y(n-1) + K T (u(n) + "
+      "u(n-1))/2, held between hits. The limits clamp the state (and so the output) at every "
+      "hit. The input is direct feedthrough for backward_euler and trapezoidal only.";
+  info.params = {
+      {"method", ParamKind::kText, "forward_euler", false, "",
+       "forward_euler | backward_euler | trapezoidal"},
+      {"gain", ParamKind::kScalar, "1", false, "", "K, the integrator's gain"},
+      {"initial", ParamKind::kNumeric, "0", false, "", "the output at the first hit"},
+  };
+  for (ParamSpec& s : LimitParams()) info.params.push_back(s);
+  info.params.push_back(SampleTimeParam());
+  info.inputs = {{"in", "inherited", "unless forward_euler", "u"}};
+  info.outputs = {{"out", "width of initial, or inherited", "", "y, held between hits"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<DiscreteIntegrator>(p); };
+  return info;
+}
+
+// ---- DiscretePID ----
+//
+//   in (width 1; feedthrough) -> [ P + I T/(z - 1) + D N / (1 + N T/(z - 1)) ] -> out (1)
+//
+// Forward Euler for the integrator and the filter, at each hit on the error e:
+//   d = N (e - f),  v = P e + z + D d,  u = clamp(v, lower, upper)
+//   then z += T I e (skipped while u is saturated and I e drives it further), f += T d
+// z is the integral term I xi of blocks.md's form u = P e + I xi + D d (xi += T e), kept
+// multiplied by I so that `initial` means what it means for PID: the integral term's start.
+class DiscretePid : public Block {
+ public:
+  explicit DiscretePid(const BlockParams& p)
+      : p_(p.Scalar("P")),
+        i_(p.Scalar("I")),
+        d_(p.Scalar("D")),
+        n_(p.Scalar("N")),
+        initial_(p.Scalar("initial")) {
+    if (!(n_ > 0)) throw ParamError("N", "the filter coefficient N must be positive");
+    ReadLimits(p, &lower_, &upper_);
+    const SampleTime st = SampleTime::Discrete(p.Scalar("sample_time"), 0, "sample_time");
+    period_ = st.period_sec;
+    DeclareSampleTime(st);
+    DeclareInput("in", 1, /*direct_feedthrough=*/true);
+    DeclareOutput("out", 1);
+  }
+
+  void Start(Context& /*ctx*/) override {
+    integral_ = initial_;
+    filter_ = 0;
+    held_ = std::clamp(initial_, lower_, upper_);
+    derivative_ = 0;
+    saturated_push_ = false;
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    if (ctx.is_sample_hit()) {
+      const double e = ctx.input_scalar(0);
+      derivative_ = n_ * (e - filter_);
+      const double v = p_ * e + integral_ + d_ * derivative_;
+      held_ = std::clamp(v, lower_, upper_);
+      const double ie = i_ * e;
+      saturated_push_ = (v > upper_ && ie > 0) || (v < lower_ && ie < 0);
+    }
+    ctx.output(0)[0] = held_;
+  }
+
+  void UpdateDiscrete(Context& ctx) override {
+    const double e = ctx.input_scalar(0);
+    if (!saturated_push_) integral_ += period_ * i_ * e;
+    filter_ += period_ * derivative_;
+  }
+
+ private:
+  double p_, i_, d_, n_, initial_, lower_ = -kInfinity, upper_ = kInfinity, period_ = 1;
+  double integral_ = 0, filter_ = 0, held_ = 0, derivative_ = 0;
+  bool saturated_push_ = false;
+};
+
+BlockTypeInfo DiscretePidInfo() {
+  BlockTypeInfo info;
+  info.name = "DiscretePID";
+  info.family = "Discrete";
+  info.description =
+      "A PID controller at the hits k*T (T = sample_time), forward Euler for the integrator "
+      "and the derivative filter: d = N (e - f), u = P e + I xi + D d, then xi += T e, f += T "
+      "d; the output is held between hits. `initial` is the integral term I xi at the start "
+      "(as PID's `initial`). With limits the output is clamped and the integrator stops while "
+      "the output is saturated and I e would drive it further (clamping anti-windup, as PID).";
+  info.params = {
+      {"P", ParamKind::kScalar, "1", false, "", "proportional gain"},
+      {"I", ParamKind::kScalar, "0", false, "", "integral gain"},
+      {"D", ParamKind::kScalar, "0", false, "", "derivative gain"},
+      {"N", ParamKind::kScalar, "100", false, "rad/s", "derivative filter coefficient, > 0"},
+      {"initial", ParamKind::kScalar, "0", false, "", "the integral term's initial value"},
+  };
+  for (ParamSpec& s : LimitParams()) info.params.push_back(s);
+  info.params.push_back(SampleTimeParam());
+  info.inputs = {{"in", "1", "yes", "e, the error"}};
+  info.outputs = {{"out", "1", "", "the control, held between hits"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<DiscretePid>(p); };
+  return info;
+}
+
+}  // namespace
+
+WIRESIM_REGISTER_BLOCK(DiscreteIntegratorInfo);
+WIRESIM_REGISTER_BLOCK(DiscretePidInfo);
+
+}  // namespace wiresim

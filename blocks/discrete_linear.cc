@@ -1,0 +1,137 @@
+// The discrete linear blocks of blocks.md version 2: DiscreteStateSpace and
+// DiscreteTransferFcn, each at its own sample time (hits at k * sample_time).
+//
+//   x(k+1) = A x(k) + B u(k),  y(k) = C x(k) + D u(k)
+//
+// At a hit the output is computed from the state of that hit and the input of that instant,
+// then held until the next hit; after every block's outputs at the hit the state moves on
+// (UpdateDiscrete), so a block fed by its own output through a delay sees the hit's value.
+#include <algorithm>
+#include <memory>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "blocks/linear_realization.h"
+#include "engine/block.h"
+#include "engine/block_registry.h"
+#include "engine/params.h"
+#include "engine/value.h"
+
+namespace wiresim {
+namespace {
+
+using ConstVecMap = Eigen::Map<const Eigen::VectorXd>;
+using VecMap = Eigen::Map<Eigen::VectorXd>;
+
+//   in (width m; feedthrough iff D != 0) -> [ A B C D at sample_time ] -> out (width p)
+class DiscreteLinearBlock : public Block {
+ public:
+  DiscreteLinearBlock(const BlockParams& p, LinearRealization sys, Eigen::VectorXd initial)
+      : sys_(std::move(sys)), initial_(std::move(initial)) {
+    feedthrough_ = (sys_.D.array() != 0).any();
+    DeclareInput("in", static_cast<int>(sys_.D.cols()), feedthrough_);
+    DeclareOutput("out", static_cast<int>(sys_.D.rows()));
+    DeclareSampleTime(SampleTime::Discrete(p.Scalar("sample_time"), 0, "sample_time"));
+    held_ = Eigen::VectorXd::Zero(sys_.D.rows());
+  }
+
+  // The widths are fixed by the matrices; the compiler checks what is connected.
+  void PropagateWidths(WidthContext& /*ctx*/) override {}
+
+  // Before the first hit (a start between hits) the output is C x(0).
+  void Start(Context& /*ctx*/) override {
+    x_ = initial_;
+    held_ = sys_.C * x_;
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    if (ctx.is_sample_hit()) {
+      held_.noalias() = sys_.C * x_;
+      if (feedthrough_) held_.noalias() += sys_.D * Input(ctx);
+    }
+    VecMap(ctx.output(0).data(), held_.size()) = held_;
+  }
+
+  void UpdateDiscrete(Context& ctx) override {
+    Eigen::VectorXd next = sys_.A * x_;
+    next.noalias() += sys_.B * Input(ctx);
+    x_ = std::move(next);
+  }
+
+ private:
+  static ConstVecMap Input(const Context& ctx) {
+    return ConstVecMap(ctx.input(0).data(), static_cast<Eigen::Index>(ctx.input(0).size()));
+  }
+
+  LinearRealization sys_;
+  Eigen::VectorXd initial_, x_, held_;
+  bool feedthrough_ = false;
+};
+
+ParamSpec SampleTimeParam() {
+  return {"sample_time", ParamKind::kScalar, "", true, "s", "the sampling period, > 0"};
+}
+
+std::unique_ptr<Block> MakeDiscreteStateSpace(const BlockParams& p) {
+  LinearRealization sys = ReadStateSpace(p);
+  Eigen::VectorXd x0 = StateSpaceInitial(p, static_cast<int>(sys.A.rows()));
+  return std::make_unique<DiscreteLinearBlock>(p, std::move(sys), std::move(x0));
+}
+
+std::unique_ptr<Block> MakeDiscreteTransferFcn(const BlockParams& p) {
+  LinearRealization sys = RealizeTransferFunction(p.Vector("num"), p.Vector("den"), "num", "den");
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(sys.A.rows());
+  return std::make_unique<DiscreteLinearBlock>(p, std::move(sys), std::move(x0));
+}
+
+BlockTypeInfo DiscreteStateSpaceInfo() {
+  BlockTypeInfo info;
+  info.name = "DiscreteStateSpace";
+  info.family = "Discrete";
+  info.description =
+      "x(k+1) = A x(k) + B u(k), y(k) = C x(k) + D u(k) at the hits k*sample_time, the output "
+      "held between hits. Shapes as StateSpace: A n x n, B n x m, C p x n, D p x m (D: 0 means "
+      "zeros). The input is direct feedthrough when D has a nonzero entry. `initial` is x(0).";
+  info.params = {
+      {"A", ParamKind::kMatrix, "", true, "", "state matrix, n x n"},
+      {"B", ParamKind::kMatrix, "", true, "", "input matrix, n x m"},
+      {"C", ParamKind::kMatrix, "", true, "", "output matrix, p x n"},
+      {"D", ParamKind::kMatrix, "", true, "", "feedthrough matrix, p x m"},
+      {"initial", ParamKind::kNumeric, "0", false, "", "x(0): n values, or a scalar for all"},
+      SampleTimeParam(),
+  };
+  info.inputs = {{"in", "m (columns of B)", "when D != 0", "u"}};
+  info.outputs = {{"out", "p (rows of C)", "", "y, held between hits"}};
+  info.factory = MakeDiscreteStateSpace;
+  return info;
+}
+
+BlockTypeInfo DiscreteTransferFcnInfo() {
+  BlockTypeInfo info;
+  info.name = "DiscreteTransferFcn";
+  info.family = "Discrete";
+  info.description =
+      "A single-input single-output transfer function num(z)/den(z), coefficients in "
+      "descending powers of z, at the hits k*sample_time, the output held between hits. It "
+      "must be proper (deg num <= deg den); the state starts at zero; the input is direct "
+      "feedthrough only when deg num = deg den. Realised like TransferFcn (controllable "
+      "canonical form, balanced).";
+  info.params = {
+      {"num", ParamKind::kVector, "", true, "", "numerator coefficients, descending powers of z"},
+      {"den", ParamKind::kVector, "", true, "",
+       "denominator coefficients, descending powers of z; the first must not be zero"},
+      SampleTimeParam(),
+  };
+  info.inputs = {{"in", "1", "when deg num = deg den", "u"}};
+  info.outputs = {{"out", "1", "", "y, with Y(z) = num(z)/den(z) U(z)"}};
+  info.factory = MakeDiscreteTransferFcn;
+  return info;
+}
+
+}  // namespace
+
+WIRESIM_REGISTER_BLOCK(DiscreteStateSpaceInfo);
+WIRESIM_REGISTER_BLOCK(DiscreteTransferFcnInfo);
+
+}  // namespace wiresim

@@ -1,0 +1,173 @@
+// The random sources of blocks.md: a new draw at every sample hit k*sample_time, held in
+// between, the same sequence on every platform (engine/random_draws.h).
+//
+//   UniformNoise, GaussianNoise, BandLimitedWhiteNoise
+//
+// Each is a HeldDraws source: a std::mt19937_64 seeded with `seed` at the start of every run,
+// `width` draws per hit, element 1 first. Only the rule that turns the generator into one
+// element differs.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <random>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "engine/block.h"
+#include "engine/block_registry.h"
+#include "engine/params.h"
+#include "engine/random_draws.h"
+#include "engine/value.h"
+
+namespace wiresim {
+namespace {
+
+double FiniteParam(const BlockParams& params, const std::string& name) {
+  const double x = params.Scalar(name);
+  if (!std::isfinite(x)) throw ParamError(name, "must be finite, got " + FormatDouble(x));
+  return x;
+}
+
+double NonNegativeParam(const BlockParams& params, const std::string& name) {
+  const double x = FiniteParam(params, name);
+  if (x < 0) throw ParamError(name, "must not be negative, got " + FormatDouble(x));
+  return x;
+}
+
+//   HeldDraws --> out   (width `width`)
+//
+// At each sample hit every element takes Draw(generator); CalcOutputs copies the held values.
+class HeldDraws : public Block {
+ public:
+  using DrawRule = std::function<double(std::mt19937_64&)>;
+
+  HeldDraws(const BlockParams& params, DrawRule draw) : draw_(std::move(draw)) {
+    const double seed = params.Scalar("seed");
+    // Whole numbers in [0, 2^64): every double there is exact, and converts without loss.
+    if (!std::isfinite(seed) || seed < 0 || seed != std::floor(seed) || seed >= 0x1p64)
+      throw ParamError("seed", "must be a non-negative whole number, got " + FormatDouble(seed));
+    seed_ = static_cast<std::uint64_t>(seed);
+    const int width = params.Integer("width");
+    // At most 1e8, as for every port: 1e9 allocated 8 GB before the width check.
+    if (width < 1 || width > 100000000)
+      throw ParamError("width",
+                       "must be a whole number from 1 to 1e8, got " + std::to_string(width));
+    held_.assign(static_cast<size_t>(width), 0.0);
+    DeclareOutput("out", width);
+    DeclareSampleTime(SampleTime::Discrete(params.Scalar("sample_time"), 0, "sample_time"));
+  }
+
+  void Start(Context& /*ctx*/) override {
+    generator_.seed(seed_);
+    last_hit_sec_ = std::nan("");
+    std::fill(held_.begin(), held_.end(), 0.0);
+  }
+
+  void OnSampleHit(Context& ctx) override {
+    if (ctx.time() == last_hit_sec_) return;  // one draw per hit, however often asked
+    last_hit_sec_ = ctx.time();
+    for (double& x : held_) x = draw_(generator_);
+  }
+
+  void CalcOutputs(Context& ctx) override {
+    std::span<double> y = ctx.output(0);
+    std::copy(held_.begin(), held_.end(), y.begin());
+  }
+
+ private:
+  DrawRule draw_;
+  std::uint64_t seed_ = 0;
+  std::mt19937_64 generator_;
+  std::vector<double> held_;
+  double last_hit_sec_ = 0;
+};
+
+// The parameters every random source takes, after its own.
+std::vector<ParamSpec> WithDrawParams(std::vector<ParamSpec> own) {
+  own.push_back({"seed", ParamKind::kScalar, "0", false, "",
+                 "seed of the generator, a non-negative whole number"});
+  own.push_back({"sample_time", ParamKind::kScalar, "0.1", false, "s", "time between draws"});
+  own.push_back({"width", ParamKind::kInteger, "1", false, "", "independent draws per hit"});
+  return own;
+}
+
+BlockTypeInfo RandomSourceInfo(std::string name, std::string description,
+                               std::vector<ParamSpec> own_params, std::string output,
+                               std::function<std::unique_ptr<Block>(const BlockParams&)> make) {
+  BlockTypeInfo info;
+  info.name = std::move(name);
+  info.family = "Sources";
+  info.description = std::move(description);
+  info.params = WithDrawParams(std::move(own_params));
+  info.outputs = {{"out", "width", "", std::move(output)}};
+  info.factory = std::move(make);
+  return info;
+}
+
+BlockTypeInfo UniformNoiseInfo() {
+  return RandomSourceInfo(
+      "UniformNoise",
+      "A new draw from [minimum, maximum) at every sample hit k*sample_time, held in between. "
+      "The sequence is the same on every platform: std::mt19937_64 seeded with `seed`, each "
+      "draw minimum + (maximum - minimum) * (b >> 11) * 2^-53 from one 64-bit output b, `width` "
+      "draws per hit, element 1 first.",
+      {{"minimum", ParamKind::kScalar, "-1", false, "", "lower end of the range (included)"},
+       {"maximum", ParamKind::kScalar, "1", false, "", "upper end of the range (excluded)"}},
+      "the held draws", [](const BlockParams& p) -> std::unique_ptr<Block> {
+        const double lo = FiniteParam(p, "minimum"), hi = FiniteParam(p, "maximum");
+        if (lo > hi)
+          throw ParamError("maximum", "must be at least minimum (" + FormatDouble(lo) + "), got " +
+                                          FormatDouble(hi));
+        if (!std::isfinite(hi - lo))
+          throw ParamError("maximum", "the range maximum - minimum overflows a double");
+        return std::make_unique<HeldDraws>(
+            p, [lo, hi](std::mt19937_64& g) { return lo + (hi - lo) * UniformDraw(g); });
+      });
+}
+
+BlockTypeInfo GaussianNoiseInfo() {
+  return RandomSourceInfo(
+      "GaussianNoise",
+      "mean + sqrt(variance) * z, with z a new standard normal draw at every sample hit "
+      "k*sample_time, held in between (Simulink's Random Number block). Bit-exact everywhere: "
+      "std::mt19937_64 seeded with `seed`; each normal takes two uniforms u1 then u2, each "
+      "(b >> 11) * 2^-53 from one 64-bit output b, and gives sqrt(-2 ln(1 - u1)) cos(2 pi u2); "
+      "`width` normals per hit, element 1 first.",
+      {{"mean", ParamKind::kScalar, "0", false, "", "mean of the draws"},
+       {"variance", ParamKind::kScalar, "1", false, "", "variance of the draws, >= 0"}},
+      "the held draws", [](const BlockParams& p) -> std::unique_ptr<Block> {
+        const double mean = FiniteParam(p, "mean");
+        const double sigma = std::sqrt(NonNegativeParam(p, "variance"));
+        return std::make_unique<HeldDraws>(
+            p, [mean, sigma](std::mt19937_64& g) { return mean + sigma * NormalDraw(g); });
+      });
+}
+
+BlockTypeInfo BandLimitedWhiteNoiseInfo() {
+  return RandomSourceInfo(
+      "BandLimitedWhiteNoise",
+      "sqrt(noise_power / sample_time) * z, with z a new standard normal draw (the rule of "
+      "GaussianNoise) at every sample hit k*sample_time, held in between: Simulink's "
+      "Band-Limited White Noise, whose held samples have the power spectral density "
+      "noise_power at frequencies well below 1/sample_time.",
+      {{"noise_power", ParamKind::kScalar, "0.1", false, "",
+        "height of the power spectral density, >= 0"}},
+      "the held draws", [](const BlockParams& p) -> std::unique_ptr<Block> {
+        const double power = NonNegativeParam(p, "noise_power");
+        const SampleTime st = SampleTime::Discrete(p.Scalar("sample_time"), 0, "sample_time");
+        const double scale = std::sqrt(power / st.period_sec);
+        return std::make_unique<HeldDraws>(
+            p, [scale](std::mt19937_64& g) { return scale * NormalDraw(g); });
+      });
+}
+
+}  // namespace
+
+WIRESIM_REGISTER_BLOCK(UniformNoiseInfo);
+WIRESIM_REGISTER_BLOCK(GaussianNoiseInfo);
+WIRESIM_REGISTER_BLOCK(BandLimitedWhiteNoiseInfo);
+
+}  // namespace wiresim
