@@ -60,6 +60,17 @@ target_link_libraries(wiresim PRIVATE wiresim_blocks wiresim_engine wiresim_anal
 if(TARGET CLI11::CLI11)
   target_link_libraries(wiresim PRIVATE CLI11::CLI11)
 endif()
+# `wiresim report` inlines tools/cli/web/ into its page: embed.cmake compiles the files in.
+set(WIRESIM_WEB_FILES uplot/uPlot.iife.min.js uplot/uPlot.min.css report.js report.css)
+set(WIRESIM_WEB_CC ${CMAKE_CURRENT_BINARY_DIR}/generated/web_assets.cc)
+list(TRANSFORM WIRESIM_WEB_FILES PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/web/
+     OUTPUT_VARIABLE WIRESIM_WEB_PATHS)
+add_custom_command(OUTPUT ${WIRESIM_WEB_CC}
+  COMMAND ${CMAKE_COMMAND} "-DFILES=${WIRESIM_WEB_FILES}" -DDIR=${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/web
+          -DOUT=${WIRESIM_WEB_CC} -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/web/embed.cmake
+  DEPENDS ${WIRESIM_WEB_PATHS} ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/web/embed.cmake
+  COMMENT "Embedding the report's web assets" VERBATIM)
+target_sources(wiresim PRIVATE ${WIRESIM_WEB_CC})
 # `wiresim schema` writes JSON with nlohmann/json (header-only).
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(wiresim PRIVATE nlohmann_json::nlohmann_json)
@@ -91,6 +102,12 @@ if(WIRESIM_BUILD_TESTS)
            COMMAND ${WIRESIM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/plot_test.py
                    $<TARGET_FILE:wiresim> ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(Plot.Figure5PngAndSvgWithNoScript PROPERTIES SKIP_RETURN_CODE 77)
+  # A real browser (chromium, headless) loads the report page; skipped where chromium is absent.
+  add_test(NAME Report.PageLoadsAndDrawsEverySeriesInChromium
+           COMMAND ${WIRESIM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/report_test.py
+                   $<TARGET_FILE:wiresim> ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(Report.PageLoadsAndDrawsEverySeriesInChromium PROPERTIES
+                       SKIP_RETURN_CODE 77 TIMEOUT 300)
 endif()
 
 if(WIRESIM_BUILD_BENCH)

@@ -4,6 +4,8 @@ set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libmuparser-dev
           libcli11-dev liblapack-dev libgtest-dev libbenchmark-dev gnuplot-nox
           nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil)
+# Only the test suite (tools/test.sh passes --test): a headless browser for the report page.
+[ "${1:-}" = "--test" ] && packages+=(chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

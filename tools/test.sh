@@ -5,7 +5,7 @@
 #   WIRESIM_SKIP_ASAN=1 / WIRESIM_SKIP_FUZZ=1 leave those out; WIRESIM_FUZZ_SECONDS (default 60).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/install_deps.sh
+tools/install_deps.sh --test
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build build -j"$(nproc)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"

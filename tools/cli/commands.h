@@ -6,6 +6,10 @@
 #include <string>
 #include <vector>
 
+namespace wiresim {
+struct CompiledDiagram;
+}
+
 namespace wiresim::cli {
 
 struct RunArgs {
@@ -32,6 +36,10 @@ int Lqr(const LqrArgs& args);
 int Schema(bool sweep);
 // One PNG and one SVG per Scope CSV of a run directory, through gnuplot.
 int Plot(const std::string& dir);
+// DIR/report.html: the diagram, every Scope as a zoomable plot, run.yaml and events.csv.
+int Report(const std::string& dir, const std::string& diagram);
+// The compiled diagram as Graphviz DOT (`wiresim graph`).
+std::string DiagramDot(const CompiledDiagram& cd);
 
 // Prints a DiagramError as FILE:LINE:COL: error: MESSAGE and returns 2.
 int ReportDiagramError(const std::exception& e);

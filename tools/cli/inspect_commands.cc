@@ -85,10 +85,8 @@ int Check(const std::string& diagram, const std::vector<std::string>& sets) {
   return 0;
 }
 
-int Graph(const std::string& diagram, const std::vector<std::string>& sets) {
-  int status = 0;
-  auto cd = CompileOrReport(diagram, sets, &status);
-  if (!cd) return status;
+std::string DiagramDot(const CompiledDiagram& compiled) {
+  const CompiledDiagram* cd = &compiled;
   std::ostringstream dot;
   dot << "digraph \"" << cd->flat.name
       << "\" {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
@@ -128,7 +126,14 @@ int Graph(const std::string& diagram, const std::vector<std::string>& sets) {
     dot << "\"];\n";
   }
   dot << "}\n";
-  std::cout << dot.str();
+  return dot.str();
+}
+
+int Graph(const std::string& diagram, const std::vector<std::string>& sets) {
+  int status = 0;
+  auto cd = CompileOrReport(diagram, sets, &status);
+  if (!cd) return status;
+  std::cout << DiagramDot(*cd);
   return 0;
 }
 

@@ -75,6 +75,12 @@ int main(int argc, char** argv) {
       "plot", "draw every Scope CSV of a run directory: DIR/<scope>.png and .svg (gnuplot)");
   plot->add_option("dir", run_dir, "the run's output directory")->required();
 
+  std::string report_diagram;
+  CLI::App* report = app.add_subcommand(
+      "report", "DIR/report.html: the diagram, zoomable Scope plots, run.yaml, events (offline)");
+  report->add_option("dir", run_dir, "the run's output directory")->required();
+  report->add_option("--diagram", report_diagram, "the diagram (default: the one run.yaml names)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -94,5 +100,6 @@ int main(int argc, char** argv) {
   if (lqr->parsed()) return Lqr(lqr_args);
   if (schema->parsed()) return Schema(sweep_schema);
   if (plot->parsed()) return Plot(run_dir);
+  if (report->parsed()) return Report(run_dir, report_diagram);
   return 2;
 }
