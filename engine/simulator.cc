@@ -75,13 +75,17 @@ class Simulator::Impl {
       Begin(s_.start_time);
       while (t_ < s_.stop_time - TimeTolerance(s_.stop_time) && !Finished()) {
         CheckInterrupt(t_);
-        int asking = -1;
-        const double t_event = NextEventTime(t_, &asking);
-        if (t_event <= t_ + TimeTolerance(t_)) {
-          ConsumeDueEvent(t_event, asking);
+        // The next time event changes only at events and restarts (blocks answer from their
+        // modes and the time), so it is asked for after each of them, not after every step.
+        if (!next_event_known_) {
+          next_event_ = NextEventTime(t_, &next_event_block_);
+          next_event_known_ = true;
+        }
+        if (next_event_ <= t_ + TimeTolerance(t_)) {
+          ConsumeDueEvent(next_event_, next_event_block_);
         } else {
           due_events_in_a_row_ = 0;
-          StepOnce(t_event);
+          StepOnce(next_event_);
         }
       }
     } catch (...) {
@@ -264,6 +268,7 @@ class Simulator::Impl {
   // on zero is no crossing.
   void Restart(double t) {
     stepper_->Reset(t, x_.data());
+    next_event_known_ = false;
     if (nz_ == 0) return;
     ZeroCrossingsAt(t, x_.data(), g_.data());
     locator_.SetLeft(t, g_.data());
@@ -482,6 +487,9 @@ class Simulator::Impl {
   int consecutive_crossings_ = 0;
   int stalled_steps_ = 0;
   int due_events_in_a_row_ = 0;
+  bool next_event_known_ = false;
+  double next_event_ = kInfinity;
+  int next_event_block_ = -1;
   long rows_since_check_ = 0;
 };
 
