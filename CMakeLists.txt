@@ -29,7 +29,24 @@ if(WIRESIM_FUZZ)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(SUNDIALS REQUIRED)
+# SUNDIALS: the Release build of tools/build_sundials.sh in .deps/sundials when present (Debian's
+# own is built without optimization and runs wiresim about half as fast), else the system's.
+set(WIRESIM_SUNDIALS_PREFIX "${CMAKE_CURRENT_SOURCE_DIR}/.deps/sundials" CACHE PATH
+    "Prefix of the optimized SUNDIALS built by tools/build_sundials.sh")
+set(_wiresim_sundials_config "${WIRESIM_SUNDIALS_PREFIX}/lib/cmake/sundials")
+if(EXISTS "${_wiresim_sundials_config}/SUNDIALSConfig.cmake")
+  set(SUNDIALS_DIR "${_wiresim_sundials_config}" CACHE PATH "" FORCE)
+  find_package(SUNDIALS 6 REQUIRED CONFIG)
+  message(STATUS "SUNDIALS: the optimized build in ${WIRESIM_SUNDIALS_PREFIX}")
+else()
+  if(SUNDIALS_DIR MATCHES "^${WIRESIM_SUNDIALS_PREFIX}")
+    unset(SUNDIALS_DIR CACHE)  # the prefix was removed since the last configure
+  endif()
+  find_package(SUNDIALS REQUIRED)
+  message(WARNING "SUNDIALS: no optimized build in ${WIRESIM_SUNDIALS_PREFIX}; using the system "
+                  "library (${SUNDIALS_DIR}), which Debian builds without optimization. "
+                  "tools/build_sundials.sh builds it (tools/install_deps.sh calls it).")
+endif()
 find_package(yaml-cpp REQUIRED)
 find_package(muparser REQUIRED)
 find_package(CLI11 QUIET)
@@ -111,14 +128,29 @@ if(WIRESIM_BUILD_TESTS)
 endif()
 
 if(WIRESIM_BUILD_BENCH)
+  # The loops written by hand on CVODE (bench/hand_loops.cc), against the SUNDIALS found above.
+  add_library(wiresim_bench_hand_loops STATIC bench/hand_loops.cc)
+  target_include_directories(wiresim_bench_hand_loops PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(wiresim_bench_hand_loops PUBLIC SUNDIALS::cvode_shared
+                        SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+                        SUNDIALS::sunlinsoldense_shared)
+  add_executable(hand_twbmr_loop bench/hand_twbmr_loop.cc)
+  target_link_libraries(hand_twbmr_loop PRIVATE wiresim_bench_hand_loops)
+  # The same program on Debian's stock shared CVODE and its headers: the program a user would
+  # build today, for bench/compare_stock.sh.
+  find_library(WIRESIM_STOCK_CVODE sundials_cvode NO_CMAKE_PATH NO_CMAKE_ENVIRONMENT_PATH)
+  if(WIRESIM_STOCK_CVODE)
+    add_executable(hand_twbmr_loop_stock bench/hand_twbmr_loop.cc bench/hand_loops.cc)
+    target_include_directories(hand_twbmr_loop_stock PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(hand_twbmr_loop_stock PRIVATE ${WIRESIM_STOCK_CVODE} m)
+  endif()
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
-    file(GLOB WIRESIM_BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cc)
-    foreach(src ${WIRESIM_BENCH_SOURCES})
-      get_filename_component(name ${src} NAME_WE)
-      add_executable(${name} ${src})
-      target_link_libraries(${name} PRIVATE wiresim_blocks wiresim_engine benchmark::benchmark)
-    endforeach()
+    add_executable(engine_overhead_bench bench/engine_overhead_bench.cc)
+    target_link_libraries(engine_overhead_bench PRIVATE wiresim_blocks wiresim_engine
+                          wiresim_bench_hand_loops benchmark::benchmark)
+    target_compile_definitions(engine_overhead_bench PRIVATE
+                               WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endif()
 endif()
 

@@ -4,6 +4,7 @@ set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libmuparser-dev
           libcli11-dev liblapack-dev libgtest-dev libbenchmark-dev gnuplot-nox
           nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil)
+packages+=(libsuitesparse-dev)  # KLU for the optimized CVODE (tools/build_sundials.sh)
 # Only the test suite (tools/test.sh passes --test): a headless browser for the report page.
 [ "${1:-}" = "--test" ] && packages+=(chromium)
 missing=()
@@ -17,3 +18,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   $SUDO apt-get update -qq
   $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
+# The optimized CVODE in .deps/sundials (once; cached). Without it CMake falls back to Debian's
+# unoptimized library with a warning, so a failure here does not stop the build.
+"$(dirname "$0")/build_sundials.sh" ||
+  echo "install_deps: warning: the optimized SUNDIALS was not built; using the system library" >&2

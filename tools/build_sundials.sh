@@ -1,0 +1,80 @@
+#!/usr/bin/env bash
+# Builds SUNDIALS' CVODE (serial vector, dense, band and sparse matrices and solvers, and KLU when
+# libsuitesparse-dev is installed) with CMake's Release flags into .deps/sundials of the project,
+# from Debian's own source package of the installed libsundials-dev version.
+#
+# Why: Debian 12 builds its SUNDIALS with CMAKE_C_FLAGS=-fcommon, which replaces the
+# optimization flags, so libsundials_cvode.so is -O0 code. The same source with -O3 runs the
+# wiresim binary about twice as fast on small loops (README, "Performance").
+#
+# Runs once: a stamp in the prefix records the source version and the build options, and a
+# second call with the same ones does nothing. CMakeLists.txt uses the prefix when present and
+# falls back to the system library with a warning. Needs apt-get source (deb-src entries are
+# added if missing; that part needs root), cmake and a C compiler.
+#
+# Usage: tools/build_sundials.sh [PREFIX]   (default: .deps/sundials under the project)
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+prefix="${1:-$root/.deps/sundials}"
+stamp="$prefix/wiresim-build-stamp"
+
+version="$(dpkg-query -W -f='${Version}' libsundials-dev 2>/dev/null || true)"
+if [ -z "$version" ]; then
+  echo "build_sundials: libsundials-dev is not installed (tools/install_deps.sh installs it)" >&2
+  exit 1
+fi
+klu=OFF
+[ -f /usr/include/suitesparse/klu.h ] && klu=ON
+options=(
+  -DCMAKE_BUILD_TYPE=Release
+  -DCMAKE_POSITION_INDEPENDENT_CODE=ON
+  -DCMAKE_INSTALL_LIBDIR=lib
+  -DBUILD_SHARED_LIBS=ON -DBUILD_STATIC_LIBS=ON
+  -DBUILD_CVODE=ON -DBUILD_ARKODE=OFF -DBUILD_CVODES=OFF -DBUILD_IDA=OFF -DBUILD_IDAS=OFF
+  -DBUILD_KINSOL=OFF -DBUILD_FORTRAN_MODULE_INTERFACE=OFF
+  -DEXAMPLES_ENABLE_C=OFF -DEXAMPLES_ENABLE_CXX=OFF -DEXAMPLES_INSTALL=OFF
+  -DENABLE_MPI=OFF -DENABLE_OPENMP=OFF -DENABLE_PTHREAD=OFF -DENABLE_LAPACK=OFF
+  -DENABLE_KLU="$klu" -DKLU_INCLUDE_DIR=/usr/include/suitesparse
+  -DKLU_LIBRARY_DIR="/usr/lib/$(gcc -print-multiarch)"
+)
+want="sundials $version; ${options[*]}"
+if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
+  exit 0  # already built with these options
+fi
+
+# deb-src entries for the suites the binary packages come from, if none is configured.
+if ! apt-cache showsrc sundials 2>/dev/null | grep -q "^Package: sundials"; then
+  echo "build_sundials: adding deb-src entries to the apt sources" >&2
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
+  list=/etc/apt/sources.list.d/debian-src.sources
+  printf 'Types: deb-src\nURIs: http://deb.debian.org/debian\nSuites: %s\nComponents: main\n%s\n' \
+    "$(. /etc/os-release && echo "$VERSION_CODENAME")" \
+    'Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg' | $SUDO tee "$list" >/dev/null
+  $SUDO apt-get update -qq
+fi
+
+work="$(mktemp -d "${TMPDIR:-/tmp}/sundials-build.XXXXXX")"
+trap 'rm -rf "$work"' EXIT
+echo "build_sundials: building CVODE $version (Release, KLU $klu) into $prefix" >&2
+(cd "$work" && apt-get source -qq "sundials=$version" >"$work/source.log" 2>&1) || {
+  cat "$work/source.log" >&2
+  echo "build_sundials: apt-get source sundials=$version failed" >&2
+  exit 1
+}
+src="$(find "$work" -mindepth 1 -maxdepth 1 -type d -name 'sundials-*' | head -n1)"
+generator=()
+command -v ninja >/dev/null && generator=(-G Ninja)
+cmake -S "$src" -B "$work/build" "${generator[@]}" -DCMAKE_INSTALL_PREFIX="$prefix" \
+  "${options[@]}" >"$work/configure.log" 2>&1 || {
+  cat "$work/configure.log" >&2
+  exit 1
+}
+cmake --build "$work/build" -j"$(nproc)" >"$work/build.log" 2>&1 || {
+  tail -n 40 "$work/build.log" >&2
+  exit 1
+}
+rm -rf "$prefix"
+cmake --install "$work/build" >"$work/install.log" 2>&1 || { cat "$work/install.log" >&2; exit 1; }
+echo "$want" >"$stamp"
+echo "build_sundials: done" >&2
