@@ -1,35 +1,38 @@
-// Engine overhead: one closed loop (a 4-state linear plant under PID) run through the engine
-// against the same right-hand side written by hand, with identical CVODE settings (BDF, dense
-// linear solver, rel_tol 1e-6, abs_tol 1e-8, one-step mode to the stop time, the state
-// interpolated at every point of a 0.01 s output grid and the loop's output computed there).
+// Engine overhead: closed loops run through the engine against the same loops written by hand
+// on CVODE (bench/hand_loops.cc), with identical CVODE settings (BDF, dense linear solver,
+// rel_tol 1e-6, abs_tol 1e-8, one-step mode to the stop time, the state interpolated at every
+// point of a 0.01 s output grid and the loop's output computed there).
 //
-//   build/engine_overhead_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
+//   pid4       a 4-state linear plant under one PID, 10 s
+//   twbmr_pid  the TWBMR under the two PIDs of bench/twbmr_pid_loop.yaml, 5 s
 //
-// The ratio of the two mean times is the engine's overhead; issue 2 asks for under 1.3x.
+//   build/engine_overhead_bench [--pairs=N] [--case=NAME] [--side=both|hand|engine]
+//
+// The two sides are timed alternately, hand then engine, N pairs (default 21), each a batch of
+// runs lasting about 20 ms of this thread's CPU time; the overhead is the median of the pairs'
+// ratios engine / hand, so that drift of the machine between pairs cancels. --side=hand or
+// engine times one side only (bench/compare_stock.sh runs them in alternating processes, one on
+// Debian's stock CVODE). Any --benchmark_* argument runs Google Benchmark's own loop instead.
 #include <benchmark/benchmark.h>
 
-#include <cvode/cvode.h>
-#include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
-#include <sunmatrix/sunmatrix_dense.h>
-
-#include <array>
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
 
+#include "bench/hand_loops.h"
 #include "engine/compiler.h"
 #include "engine/simulator.h"
 
 namespace {
 
-// The plant: two masses on springs with damping, force on the first, position of the second.
-constexpr double kA[4][4] = {{0, 1, 0, 0}, {-2, -0.5, 1, 0}, {0, 0, 0, 1}, {1, 0, -1, -0.3}};
-constexpr double kB[4] = {0, 1, 0, 0};
-constexpr double kC[4] = {0, 0, 1, 0};
-constexpr double kP = 2, kI = 1, kD = 0.5, kN = 100, kRef = 1;
-
-const char kDiagram[] = R"(wiresim: 1
+const char kPid4Diagram[] = R"(wiresim: 1
 simulation: {stop_time: 10, output_interval: 0.01, rel_tol: 1e-6, abs_tol: 1e-8}
 blocks:
   ref: {type: Constant, value: 1}
@@ -49,77 +52,136 @@ connections:
   - pid -> plant
 )";
 
-// The same loop by hand. States: plant x[0..3], PID integrator z_i, derivative filter z_d.
-int HandRhs(sunrealtype, N_Vector y, N_Vector ydot, void*) {
-  const double* x = N_VGetArrayPointer(y);
-  double* dx = N_VGetArrayPointer(ydot);
-  const double out = kC[0] * x[0] + kC[1] * x[1] + kC[2] * x[2] + kC[3] * x[3];
-  const double e = kRef - out;
-  const double u = kP * e + x[4] + kN * (kD * e - x[5]);
-  for (int i = 0; i < 4; ++i)
-    dx[i] = kA[i][0] * x[0] + kA[i][1] * x[1] + kA[i][2] * x[2] + kA[i][3] * x[3] + kB[i] * u;
-  dx[4] = kI * e;
-  dx[5] = kN * (kD * e - x[5]);
+std::unique_ptr<wiresim::CompiledDiagram> CompileText(const std::string& text) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "wiresim_bench_pid4.yaml").string();
+  std::ofstream(path) << text;
+  auto cd = wiresim::CompileDiagramFile(path);
+  std::filesystem::remove(path);
+  return cd;
+}
+
+struct Case {
+  std::string name;
+  std::function<std::unique_ptr<wiresim::CompiledDiagram>()> compile;
+  std::function<wiresim::bench::HandRun()> hand;
+};
+
+std::vector<Case> Cases() {
+  return {
+      {"pid4", [] { return CompileText(kPid4Diagram); },
+       [] { return wiresim::bench::RunPid4ByHand(); }},
+      {"twbmr_pid",
+       [] { return wiresim::CompileDiagramFile(WIRESIM_SOURCE_DIR "/bench/twbmr_pid_loop.yaml"); },
+       [] { return wiresim::bench::RunTwbmrPidByHand(); }},
+  };
+}
+
+wiresim::SimulationStats RunEngine(wiresim::CompiledDiagram& cd) {
+  wiresim::RunOptions options;
+  options.record = false;
+  wiresim::Simulator sim(cd, options);
+  return sim.Run();
+}
+
+// This thread's CPU time: other processes on the machine do not count, only their cache effects.
+double ThreadSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Seconds per call of f, over a batch of `count` calls.
+double PerCall(int count, const std::function<void()>& f) {
+  const double t0 = ThreadSeconds();
+  for (int i = 0; i < count; ++i) f();
+  return (ThreadSeconds() - t0) / count;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void RunInterleaved(const Case& c, int pairs, const std::string& side) {
+  auto cd = c.compile();
+  const wiresim::bench::HandRun hand = c.hand();
+  const wiresim::SimulationStats engine = RunEngine(*cd);
+  auto run_hand = [&] { benchmark::DoNotOptimize(c.hand().checksum); };
+  auto run_engine = [&] { benchmark::DoNotOptimize(RunEngine(*cd).steps); };
+  // Batches of about 20 ms, sized on the faster side.
+  const double one = PerCall(3, side == "engine" ? std::function<void()>(run_engine) : run_hand);
+  const int batch = std::max(1, static_cast<int>(0.02 / std::max(one, 1e-7)));
+  std::vector<double> th, te, ratio;
+  for (int p = 0; p < pairs; ++p) {
+    if (side != "engine") th.push_back(PerCall(batch, run_hand));
+    if (side != "hand") te.push_back(PerCall(batch, run_engine));
+    if (side == "both") ratio.push_back(te.back() / th.back());
+  }
+  std::printf("%-10s", c.name.c_str());
+  if (side != "engine")
+    std::printf("  hand %8.1f us (%ld steps, %ld rhs)", 1e6 * Median(th), hand.steps,
+                hand.rhs_evaluations);
+  if (side != "hand")
+    std::printf("  engine %8.1f us (%ld steps, %ld rhs)", 1e6 * Median(te), engine.steps,
+                engine.rhs_evaluations);
+  if (side == "both") {
+    std::printf("  engine/hand median %.3f (min %.3f, max %.3f; %d pairs of %d runs)",
+                Median(ratio), *std::min_element(ratio.begin(), ratio.end()),
+                *std::max_element(ratio.begin(), ratio.end()), pairs, batch);
+  }
+  std::printf("\n");
+}
+
+// ---- Google Benchmark's loop (one side after the other) ----
+void BM_HandWritten(benchmark::State& state, const Case& c) {
+  for (auto _ : state) benchmark::DoNotOptimize(c.hand().checksum);
+}
+
+void BM_Engine(benchmark::State& state, const Case& c) {
+  auto cd = c.compile();
+  for (auto _ : state) benchmark::DoNotOptimize(RunEngine(*cd).steps);
+}
+
+int RunGoogleBenchmark(int argc, char** argv) {
+  static const std::vector<Case> cases = Cases();
+  for (const Case& c : cases) {
+    benchmark::RegisterBenchmark(("BM_HandWritten/" + c.name).c_str(), BM_HandWritten, c)
+        ->Unit(benchmark::kMicrosecond);
+    benchmark::RegisterBenchmark(("BM_Engine/" + c.name).c_str(), BM_Engine, c)
+        ->Unit(benchmark::kMicrosecond);
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
   return 0;
 }
 
-double RunByHand(long* steps) {
-  SUNContext ctx;
-  SUNContext_Create(nullptr, &ctx);
-  N_Vector y = N_VNew_Serial(6, ctx), tmp = N_VNew_Serial(6, ctx);
-  N_VConst(0.0, y);
-  SUNMatrix a = SUNDenseMatrix(6, 6, ctx);
-  SUNLinearSolver ls = SUNLinSol_Dense(y, a, ctx);
-  void* mem = CVodeCreate(CV_BDF, ctx);
-  CVodeInit(mem, HandRhs, 0.0, y);
-  CVodeSStolerances(mem, 1e-6, 1e-8);
-  CVodeSetLinearSolver(mem, ls, a);
-  CVodeSetMaxNumSteps(mem, 100000);
-  double t = 0, checksum = 0;
-  long grid = 1;
-  while (t < 10) {
-    CVodeSetStopTime(mem, 10.0);
-    CVode(mem, 10.0, y, &t, CV_ONE_STEP);
-    for (; grid <= 1000 && grid * 0.01 <= t; ++grid) {
-      CVodeGetDky(mem, grid * 0.01, 0, tmp);
-      const double* x = N_VGetArrayPointer(tmp);
-      checksum += kC[2] * x[2];
-    }
-  }
-  CVodeGetNumSteps(mem, steps);
-  CVodeFree(&mem);
-  SUNLinSolFree(ls);
-  SUNMatDestroy(a);
-  N_VDestroy(tmp);
-  N_VDestroy(y);
-  SUNContext_Free(&ctx);
-  return checksum;
-}
-
-void BM_HandWritten(benchmark::State& state) {
-  long steps = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(RunByHand(&steps));
-  state.counters["steps"] = static_cast<double>(steps);
-}
-
-void BM_Engine(benchmark::State& state) {
-  std::string path = (std::filesystem::temp_directory_path() / "wiresim_bench_pid.yaml").string();
-  std::ofstream(path) << kDiagram;
-  auto cd = wiresim::CompileDiagramFile(path);
-  wiresim::RunOptions options;
-  options.record = false;
-  long steps = 0;
-  for (auto _ : state) {
-    wiresim::Simulator sim(*cd, options);
-    steps = sim.Run().steps;
-  }
-  state.counters["steps"] = static_cast<double>(steps);
-  std::filesystem::remove(path);
-}
-
-BENCHMARK(BM_HandWritten)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Engine)->Unit(benchmark::kMillisecond);
-
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  int pairs = 21;
+  std::string only, side = "both";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--benchmark", 0) == 0) return RunGoogleBenchmark(argc, argv);
+    if (a.rfind("--pairs=", 0) == 0) {
+      pairs = std::max(1, std::atoi(a.c_str() + 8));
+    } else if (a.rfind("--case=", 0) == 0) {
+      only = a.substr(7);
+    } else if (a.rfind("--side=", 0) == 0 &&
+               (a == "--side=both" || a == "--side=hand" || a == "--side=engine")) {
+      side = a.substr(7);
+    } else {
+      std::fprintf(stderr,
+                   "usage: %s [--pairs=N] [--case=pid4|twbmr_pid] [--side=both|hand|engine]\n"
+                   "       %s --benchmark_... (Google Benchmark)\n",
+                   argv[0], argv[0]);
+      return 2;
+    }
+  }
+  for (const Case& c : Cases())
+    if (only.empty() || only == c.name) RunInterleaved(c, pairs, side);
+  return 0;
+}
