@@ -50,7 +50,6 @@ endif()
 find_package(yaml-cpp REQUIRED)
 find_package(muparser REQUIRED)
 find_package(CLI11 QUIET)
-find_package(LAPACK REQUIRED)
 
 # The engine: knows no block by name.
 file(GLOB WIRESIM_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cc)
@@ -66,10 +65,11 @@ file(GLOB WIRESIM_BLOCK_SOURCES CONFIGURE_DEPENDS blocks/*.cc)
 add_library(wiresim_blocks OBJECT ${WIRESIM_BLOCK_SOURCES})
 target_link_libraries(wiresim_blocks PUBLIC wiresim_engine)
 
-# Analysis tools (linearization, LQR, transfer functions): engine-level numerics on LAPACK.
+# Analysis tools (linearization, LQR, transfer functions): engine-level numerics on Eigen alone,
+# so that `wiresim run` loads no LAPACK, BLAS or Fortran runtime.
 file(GLOB WIRESIM_ANALYSIS_SOURCES CONFIGURE_DEPENDS tools/analysis/*.cc)
 add_library(wiresim_analysis STATIC ${WIRESIM_ANALYSIS_SOURCES})
-target_link_libraries(wiresim_analysis PUBLIC wiresim_engine LAPACK::LAPACK)
+target_link_libraries(wiresim_analysis PUBLIC wiresim_engine)
 
 file(GLOB WIRESIM_CLI_SOURCES CONFIGURE_DEPENDS tools/cli/*.cc)
 add_executable(wiresim ${WIRESIM_CLI_SOURCES})

@@ -2,7 +2,7 @@
 # Installs the Debian packages wiresim needs, if any is missing. Run as root (or with sudo).
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libmuparser-dev
-          libcli11-dev liblapack-dev libgtest-dev libbenchmark-dev gnuplot-nox
+          libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
           nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil)
 packages+=(libsuitesparse-dev)  # KLU for the optimized CVODE (tools/build_sundials.sh)
 # Only the test suite (tools/test.sh passes --test): a headless browser for the report page.

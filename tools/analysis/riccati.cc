@@ -1,26 +1,16 @@
 #include "tools/analysis/riccati.h"
 
 #include <cmath>
+#include <complex>
 #include <cstddef>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "tools/analysis/linear_systems.h"
 
-// LAPACK, Fortran calling convention: everything by pointer, LOGICAL is a 4-byte int, and each
-// CHARACTER argument carries a hidden length appended after the visible arguments (gfortran).
-extern "C" {
-using LapackSelect2 = int (*)(const double* wr, const double* wi);
-void dgees_(const char* jobvs, const char* sort, LapackSelect2 select, const int* n, double* a,
-            const int* lda, int* sdim, double* wr, double* wi, double* vs, const int* ldvs,
-            double* work, const int* lwork, int* bwork, int* info, std::size_t jobvs_len,
-            std::size_t sort_len);
-void dgebal_(const char* job, const int* n, double* a, const int* lda, int* ilo, int* ihi,
-             double* scale, int* info, std::size_t job_len);
-}
+#include <Eigen/Eigenvalues>
 
 namespace wiresim::analysis {
 namespace {
@@ -45,8 +35,62 @@ std::string Sci(double v) {
   return buf;
 }
 
-// dgees' SELECT: true for the eigenvalues to be ordered first, the open left half-plane.
-int SelectStable(const double* wr, const double* /*wi*/) { return *wr < 0.0 ? 1 : 0; }
+// Diagonal balancing by powers of 2 (Parlett and Reinsch, as LAPACK's dgebal with job 'S'):
+// H is replaced by D^-1 H D, with D returned, until every row and column have comparable
+// off-diagonal norms. Exact in floating point, so it changes no eigenvalue, only their
+// sensitivity.
+Eigen::VectorXd Balance(Eigen::MatrixXd& H) {
+  const Eigen::Index n = H.rows();
+  Eigen::VectorXd d = Eigen::VectorXd::Ones(n);
+  for (bool converged = false; !converged;) {
+    converged = true;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double c = H.col(i).cwiseAbs().sum() - std::abs(H(i, i));
+      const double r = H.row(i).cwiseAbs().sum() - std::abs(H(i, i));
+      if (c == 0 || r == 0) continue;
+      double f = 1;
+      const double s = c + r;
+      double cc = c, rr = r;
+      while (cc < rr / 2) cc *= 2, rr /= 2, f *= 2;
+      while (cc >= rr * 2) cc /= 2, rr *= 2, f /= 2;
+      if (cc + rr < 0.95 * s) {  // worth it
+        converged = false;
+        d(i) *= f;
+        H.row(i) /= f;
+        H.col(i) *= f;
+      }
+    }
+  }
+  return d;
+}
+
+// Swaps the adjacent diagonal entries k, k+1 of the upper triangular T by a unitary similarity
+// (LAPACK's ztrexc for one step): the rotation whose first column is the eigenvector of the
+// 2 x 2 block for T(k+1,k+1). Q accumulates the transformation.
+void SwapAdjacent(Eigen::MatrixXcd& T, Eigen::MatrixXcd& Q, Eigen::Index k) {
+  const std::complex<double> t11 = T(k, k), t22 = T(k + 1, k + 1);
+  Eigen::JacobiRotation<std::complex<double>> g;
+  g.makeGivens(T(k, k + 1), t22 - t11);  // G^* [t12; t22 - t11] = [r; 0]
+  T.applyOnTheLeft(k, k + 1, g.adjoint());
+  T.applyOnTheRight(k, k + 1, g);
+  Q.applyOnTheRight(k, k + 1, g);
+  T(k, k) = t22;
+  T(k + 1, k + 1) = t11;
+  T(k + 1, k) = 0;
+}
+
+// Reorders the Schur form H = Q T Q^* so that the eigenvalues with negative real part come
+// first (a stable bubble sort of adjacent swaps); returns how many there are.
+int OrderStableFirst(Eigen::MatrixXcd& T, Eigen::MatrixXcd& Q) {
+  const Eigen::Index n = T.rows();
+  int stable = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (T(i, i).real() >= 0) continue;
+    for (Eigen::Index k = i - 1; k >= stable; --k) SwapAdjacent(T, Q, k);
+    ++stable;
+  }
+  return stable;
+}
 
 void CheckDimensions(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, const Eigen::MatrixXd& Q,
                      const Eigen::MatrixXd& R) {
@@ -85,42 +129,21 @@ Eigen::MatrixXd SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
 
   // Balance: H_b = D^-1 H D with D diagonal (scaling only, no permutation, so the stable
   // subspace of H is D times that of H_b). This evens out badly scaled states and weights.
-  int ilo = 0, ihi = 0, info = 0;
-  std::vector<double> scale(n2);
-  dgebal_("S", &n2, H.data(), &n2, &ilo, &ihi, scale.data(), &info, 1);
-  if (info != 0) throw std::runtime_error("SolveCare: dgebal failed, info " + std::to_string(info));
+  const Eigen::VectorXd scale = Balance(H);
   const double h_norm = std::max(H.cwiseAbs().colwise().sum().maxCoeff(), kEps);
 
-  // Ordered real Schur form: H_b U = U T with the left-half-plane eigenvalues leading.
-  int sdim = 0;
-  std::vector<double> wr(n2), wi(n2);
-  Eigen::MatrixXd U(n2, n2);
-  std::vector<int> bwork(n2);
-  int lwork = -1;
-  double work_query = 0;
-  dgees_("V", "S", &SelectStable, &n2, H.data(), &n2, &sdim, wr.data(), wi.data(), U.data(), &n2,
-         &work_query, &lwork, bwork.data(), &info, 1, 1);
-  lwork = std::max(static_cast<int>(work_query), 3 * n2);
-  std::vector<double> work(lwork);
-  dgees_("V", "S", &SelectStable, &n2, H.data(), &n2, &sdim, wr.data(), wi.data(), U.data(), &n2,
-         work.data(), &lwork, bwork.data(), &info, 1, 1);
-  if (info > 0 && info <= n2) {
+  // Complex Schur form H_b = U T U^* (Eigen's QR algorithm), reordered with the
+  // left-half-plane eigenvalues leading. The stable subspace of a real matrix is closed under
+  // conjugation, so P comes out real to rounding.
+  Eigen::ComplexSchur<Eigen::MatrixXd> schur(H);
+  if (schur.info() != Eigen::Success) {
     throw std::runtime_error(
-        "SolveCare: the QR algorithm failed to compute the Hamiltonian's "
-        "eigenvalues (dgees info " +
-        std::to_string(info) + ")");
+        "SolveCare: the QR algorithm failed to compute the Hamiltonian's eigenvalues");
   }
-  if (info == n2 + 1) {
-    throw std::runtime_error(
-        "SolveCare: the Hamiltonian's eigenvalues could not be reordered "
-        "(too close to each other); no reliable stable subspace");
-  }
-  if (info != 0 && info != n2 + 2) {
-    throw std::runtime_error("SolveCare: dgees failed, info " + std::to_string(info));
-  }
-
+  Eigen::MatrixXcd T = schur.matrixT();
+  Eigen::MatrixXcd U = schur.matrixU();
   double min_abs_re = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < n2; ++i) min_abs_re = std::min(min_abs_re, std::abs(wr[i]));
+  for (int i = 0; i < n2; ++i) min_abs_re = std::min(min_abs_re, std::abs(T(i, i).real()));
   if (min_abs_re <= kAxisTol * h_norm) {
     throw std::runtime_error(
         "SolveCare: the Hamiltonian has eigenvalues on the imaginary axis (smallest |Re| " +
@@ -128,31 +151,29 @@ Eigen::MatrixXd SolveCare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
         "): (A, B) is not stabilizable or (Q, A) not detectable on the axis; no stabilizing "
         "solution exists");
   }
-  // info n2+2: rounding moved a reordered eigenvalue across the axis, so the leading block is
-  // not the stable one any more; treat like a wrong count.
-  if (info == n2 + 2 || sdim != n) {
+  const int sdim = OrderStableFirst(T, U);
+  if (sdim != n) {
     throw std::runtime_error("SolveCare: " + std::to_string(sdim) +
-                             " stable Hamiltonian eigenvalues selected where " + std::to_string(n) +
+                             " stable Hamiltonian eigenvalues where " + std::to_string(n) +
                              " are needed; no stabilizing solution");
   }
 
   // Stable subspace of the unbalanced H, then an orthonormal basis of it, so that the
   // conditioning of U11 measures the size of P and nothing else.
-  Eigen::MatrixXd V =
-      Eigen::Map<const Eigen::VectorXd>(scale.data(), n2).asDiagonal() * U.leftCols(n);
-  Eigen::HouseholderQR<Eigen::MatrixXd> qr(V);
-  V = qr.householderQ() * Eigen::MatrixXd::Identity(n2, n);
-  const Eigen::MatrixXd U11 = V.topRows(n);
-  const Eigen::MatrixXd U21 = V.bottomRows(n);
+  Eigen::MatrixXcd V = scale.cast<std::complex<double>>().asDiagonal() * U.leftCols(n);
+  Eigen::HouseholderQR<Eigen::MatrixXcd> qr(V);
+  V = qr.householderQ() * Eigen::MatrixXcd::Identity(n2, n);
+  const Eigen::MatrixXcd U11 = V.topRows(n);
+  const Eigen::MatrixXcd U21 = V.bottomRows(n);
 
-  // P U11 = U21, i.e. U11' P' = U21'.
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu(U11.transpose());
+  // P U11 = U21, i.e. U11^T P^T = U21^T.
+  Eigen::PartialPivLU<Eigen::MatrixXcd> lu(U11.transpose());
   const double rcond = lu.rcond();
   if (!(rcond > kSingularRcond)) {
     throw std::runtime_error("SolveCare: U11 of the stable subspace is singular (rcond " +
                              Sci(rcond) + "): (A, B) is not stabilizable, no stabilizing solution");
   }
-  const Eigen::MatrixXd P_solved = lu.solve(U21.transpose()).transpose();
+  const Eigen::MatrixXd P_solved = lu.solve(U21.transpose()).transpose().real();
   // Into a new matrix: assigned to P_solved itself, the expression would read entries it has
   // already overwritten (Eigen does not guard transpose aliasing inside a sum), leaving
   // P(i,j) = 3/4 P_ij + 1/4 P_ji. a + b == b + a in floating point, so P is exactly symmetric.

@@ -11,10 +11,11 @@ namespace wiresim::analysis {
 //
 // Method: the n-dimensional stable invariant subspace of the Hamiltonian
 //   H = [A, -B R^-1 B'; -Q, -A'],
-// taken from an ordered real Schur form H U = U T (LAPACK dgees with the stable eigenvalues
-// sorted first), after diagonal balancing of H (LAPACK dgebal, scaling only). With
-// [U11; U21] the first n Schur vectors, P = U21 U11^-1, computed by an LU solve and then
-// symmetrised.
+// taken from an ordered complex Schur form H U = U T (Eigen's ComplexSchur, then adjacent
+// Givens swaps that bring the stable eigenvalues first, as LAPACK's ztrsen does), after
+// diagonal balancing of H by powers of 2 (as LAPACK's dgebal 'S'). With [U11; U21] an
+// orthonormal basis of the first n Schur vectors, P = Re(U21 U11^-1), computed by an LU solve
+// and then symmetrised. Eigen only: no LAPACK, so `wiresim run` need not load it.
 //
 // Throws std::invalid_argument on inconsistent dimensions or R not positive definite, and
 // std::runtime_error when no stabilizing solution can be computed: the Hamiltonian has
