@@ -9,6 +9,7 @@
 // located zero crossing; with `zero_crossing: false` they evaluate the limits directly.
 
 #include "blocks/continuous.h"
+#include "blocks/integrator_reset.h"
 #include "blocks/linear_realization.h"
 
 #include <algorithm>
@@ -304,8 +305,16 @@ class Integrator : public Block {
           "lower", "the lower limit " + Fmt(lower_) + " is above the upper limit " + Fmt(upper_));
     limited_ = std::isfinite(upper_) || std::isfinite(lower_);
     locate_ = limited_ && p.Bool("zero_crossing");
+    reset_ = IntegratorReset(IntegratorReset::Parse(p.Text("reset")));
+    locate_reset_ = reset_.has_edges() && p.Bool("zero_crossing");
+    const int width = scalar_initial_ ? kInheritedWidth : static_cast<int>(initial_.size());
     DeclareInput("in", kInheritedWidth, /*direct_feedthrough=*/false);
-    DeclareOutput("out", scalar_initial_ ? kInheritedWidth : static_cast<int>(initial_.size()));
+    // Neither acts on the output at the same instant but through the state, at an event: no
+    // feedthrough, so x0 may be computed from the state port without an algebraic loop.
+    if (reset_.active()) reset_port_ = DeclareInput("reset", kInheritedWidth, false);
+    if (p.Bool("external_initial")) x0_port_ = DeclareInput("x0", kInheritedWidth, false);
+    DeclareOutput("out", width);
+    if (p.Bool("state_port")) state_port_ = DeclareOutput("state", width);
     DeclareSampleTime(SampleTime::Continuous());
   }
 
@@ -320,9 +329,12 @@ class Integrator : public Block {
   void Setup() override {
     width_ = ResolvedWidth(*this, "Integrator");
     DeclareContinuousStates(width_, IndexedNames("x", width_));
-    if (locate_) DeclareZeroCrossings(2 * width_);
+    reset_width_ = reset_port_ >= 0 ? inputs()[reset_port_].width : 0;
+    limit_zcs_ = locate_ ? 2 * width_ : 0;
+    DeclareZeroCrossings(limit_zcs_ + (locate_reset_ ? reset_width_ : 0));
     mode_.assign(width_, Mode::kFree);
     offset_.assign(width_, 0.0);
+    held_.assign(width_, false);
   }
 
   void Start(Context& ctx) override {
@@ -331,6 +343,8 @@ class Integrator : public Block {
       x[i] = std::clamp(scalar_initial_ ? initial_[0] : initial_[i], lower_, upper_);
     std::fill(mode_.begin(), mode_.end(), Mode::kFree);
     std::fill(offset_.begin(), offset_.end(), 0.0);
+    std::fill(held_.begin(), held_.end(), false);
+    reset_.Start(reset_width_);
   }
 
   void CalcOutputs(Context& ctx) override {
@@ -346,6 +360,7 @@ class Integrator : public Block {
         y[i] = mode_[i] == Mode::kUpper ? upper_ : lower_;
       }
     }
+    if (state_port_ >= 0) std::copy(y.begin(), y.end(), ctx.output(state_port_).begin());
   }
 
   // Never a function of the state's value, only of the mode: a derivative that switches on x
@@ -356,7 +371,7 @@ class Integrator : public Block {
     std::span<double> xdot = ctx.derivatives();
     const bool broadcast = u.size() == 1;
     for (int i = 0; i < width_; ++i) {
-      const double ui = u[broadcast ? 0 : i];
+      const double ui = held_[i] ? 0 : u[broadcast ? 0 : i];  // held by a level reset
       switch (mode_[i]) {
         case Mode::kFree:
           xdot[i] = ui;
@@ -373,6 +388,81 @@ class Integrator : public Block {
   }
 
   void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+    if (locate_reset_) {
+      std::span<const double> r = ctx.input(reset_port_);
+      std::copy(r.begin(), r.end(), g.begin() + limit_zcs_);
+    }
+    if (locate_) LimitCrossings(ctx, g);
+  }
+
+  bool UpdateModes(Context& ctx) override {
+    bool changed = limited_ && UpdateLimitModes(ctx);
+    if (reset_.active()) changed = ResetAtMajorStep(ctx) || changed;
+    return changed;
+  }
+
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+    if (locate_) HandleLimitCrossings(ctx, directions);
+    if (!locate_reset_) return;
+    std::span<double> x = ctx.mutable_state();
+    for (int j = 0; j < reset_width_; ++j) {
+      if (!reset_.CrossingFires(j, directions[limit_zcs_ + j], ctx.time())) continue;
+      ForEachResetElement(j, [&](int i) {
+        x[i] = Target(ctx, i) + offset_[i];
+        mode_[i] = Mode::kFree;
+      });
+    }
+  }
+
+ private:
+  enum class Mode : char { kFree, kUpper, kLower };
+
+  // Calls f(i) for every state element that reset element j resets (all, for a scalar reset).
+  template <class F>
+  void ForEachResetElement(int j, F f) const {
+    if (reset_width_ == 1) {
+      for (int i = 0; i < width_; ++i) f(i);
+    } else {
+      f(j);
+    }
+  }
+
+  // What a reset sets element i to: `initial`, or the x0 input, within the limits.
+  double Target(const Context& ctx, int i) const {
+    double v = scalar_initial_ ? initial_[0] : initial_[i];
+    if (x0_port_ >= 0) {
+      std::span<const double> x0 = ctx.input(x0_port_);
+      v = x0[x0.size() == 1 ? 0 : i];
+    }
+    return std::clamp(v, lower_, upper_);
+  }
+
+  // At a major step: edges the crossings did not locate (a reset input that jumps at a time
+  // event, or zero_crossing: false), and level holds, applied through the offset (the block
+  // cannot write its states here; the engine re-initialises the solver on a mode change).
+  bool ResetAtMajorStep(Context& ctx) {
+    std::span<const double> r = ctx.input(reset_port_);
+    std::span<const double> x = ctx.state();
+    bool changed = false;
+    for (int j = 0; j < reset_width_; ++j) {
+      const bool level = reset_.kind() == IntegratorReset::Kind::kLevel;
+      const bool fire = level ? r[j] != 0 : reset_.ChangeFires(j, r[j], ctx.time());
+      ForEachResetElement(j, [&](int i) {
+        if (level && held_[i] != fire) {
+          held_[i] = fire;
+          changed = true;
+        }
+        if (!fire) return;
+        const double offset = x[i] - Target(ctx, i);
+        if (offset != offset_[i] || mode_[i] != Mode::kFree) changed = true;
+        offset_[i] = offset;
+        mode_[i] = Mode::kFree;
+      });
+    }
+    return changed;
+  }
+
+  void LimitCrossings(Context& ctx, std::span<double> g) {
     std::span<const double> x = ctx.state();
     std::span<const double> u = ctx.input(0);
     const bool broadcast = u.size() == 1;
@@ -392,8 +482,7 @@ class Integrator : public Block {
   // located crossings, the modes follow the state and the input. A state on a limit with an
   // input of exactly zero is held: a free state sitting on its limit gives a ZC function that
   // is zero where the solver restarts, and the solver reports no root there.
-  bool UpdateModes(Context& ctx) override {
-    if (!limited_) return false;
+  bool UpdateLimitModes(Context& ctx) {
     std::span<const double> x = ctx.state();
     std::span<const double> u = ctx.input(0);
     const bool broadcast = u.size() == 1;
@@ -425,8 +514,7 @@ class Integrator : public Block {
     return changed;
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
-    if (!locate_) return;
+  void HandleLimitCrossings(Context& ctx, std::span<const int> directions) {
     std::span<double> x = ctx.mutable_state();
     for (int i = 0; i < width_; ++i) {
       const int d_first = directions[2 * i], d_second = directions[2 * i + 1];
@@ -450,9 +538,6 @@ class Integrator : public Block {
     }
   }
 
- private:
-  enum class Mode : char { kFree, kUpper, kLower };
-
   Eigen::VectorXd initial_;
   bool scalar_initial_ = true;
   double upper_ = kInfinity, lower_ = -kInfinity;
@@ -461,6 +546,11 @@ class Integrator : public Block {
   int width_ = 0;
   std::vector<Mode> mode_;
   std::vector<double> offset_;  // integrated state minus the block's state, per element
+  IntegratorReset reset_;
+  bool locate_reset_ = false;
+  int reset_port_ = -1, x0_port_ = -1, state_port_ = -1;
+  int reset_width_ = 0, limit_zcs_ = 0;
+  std::vector<bool> held_;  // per element: held by a level reset
 };
 
 BlockTypeInfo IntegratorInfo() {
@@ -474,16 +564,33 @@ BlockTypeInfo IntegratorInfo() {
       "false the limits are applied at major steps, and the output clamped in between). The width "
       "is that of "
       "`initial` when it is a vector, else inherited, and 1 when nothing else decides (a loop of "
-      "integrators and gains). An initial state outside the limits starts at the nearer limit.";
+      "integrators and gains). An initial state outside the limits starts at the nearer limit. "
+      "With `reset`, an input `reset` resets the state to `initial` (or, with external_initial, "
+      "to the input x0, read at resets only): rising is a change of the reset signal from "
+      "negative to zero or positive, or from zero to positive (Simulink's rule), falling the "
+      "mirror image, either both, each a located zero crossing (with zero_crossing: false, "
+      "seen at major steps); level holds the state there while the reset signal is nonzero, "
+      "applied at major steps and time events. A reset input of width 1 resets every element. "
+      "With state_port, an output `state` carries the state and has no feedthrough, so x0 may "
+      "be computed from it without an algebraic loop (Simulink's bouncing ball).";
   info.params = {
       {"initial", ParamKind::kNumeric, "0", false, "", "x at the start: a scalar or a vector",
        false},
       {"upper", ParamKind::kScalar, ".inf", false, "", "upper limit of the state", true},
       {"lower", ParamKind::kScalar, "-.inf", false, "", "lower limit of the state", true},
+      {"reset", ParamKind::kText, "none", false, "",
+       "none | rising | falling | either | level: what of the reset input resets the state"},
+      {"external_initial", ParamKind::kBool, "false", false, "",
+       "a reset sets the state to the x0 input instead of `initial`"},
+      {"state_port", ParamKind::kBool, "false", false, "",
+       "an output `state`: the state, without feedthrough from x0"},
       ZeroCrossingParam(),
   };
-  info.inputs = {{"in", "inherited", "no", "u, the derivative of the state"}};
-  info.outputs = {{"out", "width of initial, or inherited", "", "x"}};
+  info.inputs = {{"in", "inherited", "no", "u, the derivative of the state"},
+                 {"reset", "1 or inherited", "no", "the reset signal (when reset != none)"},
+                 {"x0", "1 or inherited", "no", "the value a reset sets (when external_initial)"}};
+  info.outputs = {{"out", "width of initial, or inherited", "", "x"},
+                  {"state", "as out", "", "x, before a reset at the reset instant (state_port)"}};
   info.factory = [](const BlockParams& p) { return std::make_unique<Integrator>(p); };
   return info;
 }
