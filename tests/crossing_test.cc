@@ -194,3 +194,58 @@ connections:
 
 }  // namespace
 }  // namespace wiresim
+
+namespace wiresim {
+namespace {
+
+// The start rule in the blocks with states or a stop: an Integrator starting on its upper
+// limit with an input -sin t that leaves zero downwards is free from the start (it was held
+// for the first step); a SlidingMode with s = sin 2t switches to -gain from the start; a Stop
+// whose input sin t leaves zero upwards ends the run at the start.
+TEST(CrossingTest, IntegratorLimitSlidingModeAndStopStartingOnThresholds) {
+  RunResult r = RunYaml(R"(wiresim: 1
+simulation: {stop_time: 3, rel_tol: 1e-10, abs_tol: 1e-12}
+blocks:
+  down: {type: Sine, amplitude: -1}
+  s: {type: Sine, frequency: 2}
+  zero: {type: Constant, value: 0}
+  x: {type: Integrator, upper: 0}
+  free: {type: Integrator}
+  smc: {type: SlidingMode, gain: 1}
+  iu: {type: Integrator}
+  scope: {type: Scope, inputs: [x, free, iu]}
+connections:
+  - down -> x, free
+  - free -> scope.free
+  - s -> smc.s
+  - zero -> smc.ueq
+  - smc -> iu
+  - x -> scope.x
+  - iu -> scope.iu
+)");
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  const ScopeData& s = Scope(r);
+  std::vector<double> t = s.Column("time"), x = s.Column("x"), iu = s.Column("iu");
+  std::vector<double> free = s.Column("free");
+  for (size_t i = 0; i < t.size(); ++i) {
+    EXPECT_NEAR(x[i], std::cos(t[i]) - 1, 1e-8) << "t=" << t[i];
+    // The same integration as an Integrator without limits, to the bit here (held for the
+    // first step, CVODE's first tiny one, it was 8.7e-13 behind).
+    EXPECT_NEAR(x[i], free[i], 1e-13) << "t=" << t[i];
+    EXPECT_NEAR(iu[i], -TriangleIntegral(2, 0, t[i]), 1e-8) << "t=" << t[i];
+  }
+  RunResult stop = RunYaml(R"(wiresim: 1
+blocks:
+  s: {type: Sine}
+  stop: {type: Stop}
+  scope: {type: Scope, inputs: [s]}
+connections:
+  - s -> stop, scope.s
+)");
+  ASSERT_EQ(stop.exit_status, 0) << stop.error;
+  EXPECT_EQ(stop.final_time, 0);
+  EXPECT_EQ(Scope(stop).rows.size(), 1u);
+}
+
+}  // namespace
+}  // namespace wiresim
