@@ -118,11 +118,15 @@ class Simulator::Impl {
     if (!s_.variable_step() && !(s_.step > resolution))
       throw DiagramError(s_.loc, "step " + FormatDouble(s_.step) + why);
     for (size_t b = 0; b < cd_.flat.blocks.size(); ++b) {
+      const FlatBlock& fb = cd_.flat.blocks[b];
+      if (s_.variable_step() && !(fb.block->max_step_sec() > resolution))
+        throw DiagramError(fb.loc, "block '" + fb.name + "': its time scale " +
+                                       FormatDouble(fb.block->max_step_sec()) +
+                                       " s (the largest step it allows)" + why);
       const int r = cd_.info[b].rate_index;
       if (r < 0 || cd_.rates[r].period_sec > resolution) continue;
-      throw DiagramError(cd_.flat.blocks[b].loc, "block '" + cd_.flat.blocks[b].name +
-                                                     "': sample time " +
-                                                     FormatDouble(cd_.rates[r].period_sec) + why);
+      throw DiagramError(fb.loc, "block '" + fb.name + "': sample time " +
+                                     FormatDouble(cd_.rates[r].period_sec) + why);
     }
   }
 

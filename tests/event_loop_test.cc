@@ -109,6 +109,18 @@ TEST(EventLoop, SampleTimeBelowTheTimeResolutionIsALocatedError) {
   }
 }
 
+// A TransportDelay of 1e-15 bounds the step below the time resolution: a located error, not
+// a creep of 1e-15 s steps.
+TEST(EventLoop, ABlockTimeScaleBelowTheTimeResolutionIsALocatedError) {
+  Watched w = RunWatched(
+      "wiresim: 1\nblocks:\n  s: {type: Sine}\n  d: {type: TransportDelay, delay: 1e-15}\n"
+      "  scope: {type: Scope, inputs: [y]}\nconnections:\n  - s -> d\n  - d -> scope.y\n");
+  ASSERT_FALSE(w.hung) << "the run hung";
+  EXPECT_EQ(w.result.exit_status, 2);
+  EXPECT_NE(w.result.error.find("test.yaml:4:"), std::string::npos) << w.result.error;
+  EXPECT_NE(w.result.error.find("below the time resolution"), std::string::npos) << w.result.error;
+}
+
 // issue 9, item 13: at t = 1e15 the time resolution is about 14 s: rows 1 s apart would
 // carry one instant.
 TEST(EventLoop, OutputIntervalBelowTheTimeResolutionAtTheStopTimeIsALocatedError) {
