@@ -609,10 +609,17 @@ BlockTypeInfo IntegratorInfo() {
 // zero_crossing their changes are located, on ZC functions v - upper, v - lower and, while
 // saturated, I e; without, they change at major steps only, the output is v clamped, and a
 // stopped integrator resumes as soon as I e turns inwards.
+//
+// PID2DOF is the same block with two inputs, ref and y, and setpoint weights b and c: the
+// proportional term acts on b ref - y, the integral on ref - y, the derivative on c ref - y
+// (PID is b = c = 1 on e = ref with y = 0).
 class Pid : public Block {
  public:
-  explicit Pid(const BlockParams& p)
-      : p_(p.Scalar("P")),
+  Pid(const BlockParams& p, bool two_dof)
+      : two_dof_(two_dof),
+        b_(two_dof ? p.Scalar("b") : 1),
+        c_(two_dof ? p.Scalar("c") : 1),
+        p_(p.Scalar("P")),
         i_(p.Scalar("I")),
         d_(p.Scalar("D")),
         n_(p.Scalar("N")),
@@ -628,7 +635,12 @@ class Pid : public Block {
           "lower", "the lower limit " + Fmt(lower_) + " is above the upper limit " + Fmt(upper_));
     limited_ = std::isfinite(upper_) || std::isfinite(lower_);
     locate_ = limited_ && p.Bool("zero_crossing");
-    DeclareInput("in", 1, /*direct_feedthrough=*/p_ != 0 || d_ != 0);
+    if (!std::isfinite(b_)) throw ParamError("b", "must be finite");
+    if (!std::isfinite(c_)) throw ParamError("c", "must be finite");
+    reads_ref_ = p_ * b_ != 0 || d_ * c_ != 0;
+    reads_y_ = two_dof_ && (p_ != 0 || d_ != 0);
+    DeclareInput(two_dof_ ? "ref" : "in", 1, /*direct_feedthrough=*/reads_ref_);
+    if (two_dof_) DeclareInput("y", 1, /*direct_feedthrough=*/reads_y_);
     DeclareOutput("out", 1);
     DeclareSampleTime(SampleTime::Continuous());
   }
@@ -659,10 +671,9 @@ class Pid : public Block {
   }
 
   void CalcDerivatives(Context& ctx) override {
-    const double e = ctx.input_scalar(0);
     std::span<const double> x = ctx.state();
     std::span<double> xdot = ctx.derivatives();
-    const double ie = i_ * e;
+    const double ie = i_ * IntegralError(ctx);
     // Never a function of the state's value, only of the modes (see Integrator): located, the
     // integrator is stopped until the release is located; else it follows I e as soon as that
     // turns inwards.
@@ -673,14 +684,14 @@ class Pid : public Block {
     } else {
       xdot[0] = saturation_ == Saturation::kUpper ? std::min(ie, 0.0) : std::max(ie, 0.0);
     }
-    xdot[1] = n_ * (d_ * e - x[1]);
+    xdot[1] = n_ * (d_ * (c_ * ctx.input_scalar(0) - Measured(ctx)) - x[1]);
   }
 
   void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
     const double v = Unclamped(ctx);
     g[0] = std::isfinite(upper_) ? v - upper_ : -1;
     g[1] = std::isfinite(lower_) ? v - lower_ : 1;
-    g[2] = saturation_ == Saturation::kNone ? 1 : i_ * ctx.input_scalar(0);
+    g[2] = saturation_ == Saturation::kNone ? 1 : i_ * IntegralError(ctx);
   }
 
   // Modes follow the values at every major step. Exactly on a limit, the integrator decides:
@@ -690,7 +701,7 @@ class Pid : public Block {
   bool UpdateModes(Context& ctx) override {
     if (!limited_) return false;
     const double v = Unclamped(ctx);
-    const double ie = i_ * ctx.input_scalar(0);
+    const double ie = i_ * IntegralError(ctx);
     Saturation s = Saturation::kNone;
     if (v > upper_ || (v == upper_ && ie >= 0)) {
       s = Saturation::kUpper;
@@ -718,7 +729,7 @@ class Pid : public Block {
         if (directions[1] > 0) saturation_ = Saturation::kNone;
         break;
     }
-    const double ie = i_ * ctx.input_scalar(0);
+    const double ie = i_ * IntegralError(ctx);
     if (saturation_ == Saturation::kNone) {
       stopped_ = false;
     } else if (directions[2] != 0) {
@@ -737,14 +748,23 @@ class Pid : public Block {
     return (s == Saturation::kUpper && ie >= 0) || (s == Saturation::kLower && ie <= 0);
   }
 
-  // v = P e + z_i + N (D e - z_d): the output before the limits.
+  // y, the measurement (0 for PID). Outside CalcOutputs every input is computed.
+  double Measured(const Context& ctx) const { return two_dof_ ? ctx.input_scalar(1) : 0; }
+  // ref - y (PID: e), what the integrator integrates.
+  double IntegralError(const Context& ctx) const { return ctx.input_scalar(0) - Measured(ctx); }
+
+  // v = P (b ref - y) + z_i + N (D (c ref - y) - z_d): the output before the limits. An input
+  // without feedthrough may not be computed yet; it is not needed then.
   double Unclamped(const Context& ctx) const {
     std::span<const double> x = ctx.state();
-    // A non-feedthrough input (P = D = 0) may not be computed yet; it is not needed then.
-    const double e = (p_ != 0 || d_ != 0) ? ctx.input_scalar(0) : 0;
-    return p_ * e + x[0] + n_ * (d_ * e - x[1]);
+    const double ref = reads_ref_ ? ctx.input_scalar(0) : 0;
+    const double y = reads_y_ ? ctx.input_scalar(1) : 0;
+    return p_ * (b_ * ref - y) + x[0] + n_ * (d_ * (c_ * ref - y) - x[1]);
   }
 
+  const bool two_dof_;
+  const double b_, c_;
+  bool reads_ref_ = true, reads_y_ = false;
   double p_, i_, d_, n_, initial_, upper_, lower_;
   bool limited_ = false;
   bool locate_ = false;
@@ -775,7 +795,25 @@ BlockTypeInfo PidInfo() {
   };
   info.inputs = {{"in", "1", "when P != 0 or D != 0", "e, the error"}};
   info.outputs = {{"out", "1", "", "the control, clamped to [lower, upper]"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<Pid>(p); };
+  info.factory = [](const BlockParams& p) { return std::make_unique<Pid>(p, false); };
+  return info;
+}
+
+BlockTypeInfo Pid2DofInfo() {
+  BlockTypeInfo info = PidInfo();
+  info.name = "PID2DOF";
+  info.description =
+      "A two-degree-of-freedom PID controller: u = P (b ref - y) + I/s (ref - y) + D N s/(s + N) "
+      "(c ref - y), with PID's `initial`, limits and clamping anti-windup (the integrator stops "
+      "while the output is saturated and I (ref - y) would drive it further). The setpoint "
+      "weights shape the response to a reference step without changing the loop: c: 0 removes "
+      "the derivative kick, b < 1 the proportional one. With b = c = 1 it is PID on ref - y.";
+  info.params.insert(info.params.end() - 1,
+                     {{"b", ParamKind::kScalar, "1", false, "", "setpoint weight of the P term"},
+                      {"c", ParamKind::kScalar, "1", false, "", "setpoint weight of the D term"}});
+  info.inputs = {{"ref", "1", "when P b != 0 or D c != 0", "the reference"},
+                 {"y", "1", "when P != 0 or D != 0", "the measurement"}};
+  info.factory = [](const BlockParams& p) { return std::make_unique<Pid>(p, true); };
   return info;
 }
 
@@ -978,6 +1016,7 @@ WIRESIM_REGISTER_BLOCK(IntegratorInfo);
 WIRESIM_REGISTER_BLOCK(TransferFcnInfo);
 WIRESIM_REGISTER_BLOCK(StateSpaceInfo);
 WIRESIM_REGISTER_BLOCK(PidInfo);
+WIRESIM_REGISTER_BLOCK(Pid2DofInfo);
 WIRESIM_REGISTER_BLOCK(PadeDelayInfo);
 WIRESIM_REGISTER_BLOCK(TransportDelayInfo);
 
