@@ -50,6 +50,8 @@ endif()
 find_package(yaml-cpp REQUIRED)
 find_package(muparser REQUIRED)
 find_package(CLI11 QUIET)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of a sweep's inputs (--resume)
+find_package(Threads REQUIRED)                    # a sweep's --jobs
 
 # The engine: knows no block by name.
 file(GLOB WIRESIM_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cc)
@@ -58,6 +60,7 @@ target_include_directories(wiresim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wiresim_engine PUBLIC Eigen3::Eigen yaml-cpp muparser::muparser
                       SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+target_link_libraries(wiresim_engine PUBLIC OpenSSL::Crypto Threads::Threads)  # sweeps
 
 # The block library: an OBJECT library so that every file's static registration is linked in.
 # A new block is one file in blocks/; this glob picks it up.

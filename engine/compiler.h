@@ -10,13 +10,30 @@
 #include <vector>
 
 #include "engine/compiled_diagram.h"
+#include "engine/yaml_tree.h"
 
 namespace wiresim {
+
+class DiagramFileCache;
+
+// One override given as a parsed value (a sweep's `set`, grid and draws), resolved exactly as
+// --set NAME=VALUE; errors about it are located at `loc`.
+struct ValueOverride {
+  std::string name;  // NAME, BLOCK.PARAM or SUB.NAME, as for --set
+  YNode value;
+  SourceLoc loc;
+};
 
 struct CompileOptions {
   // "NAME=VALUE" (a top-level workspace parameter) or "BLOCK.PARAM=VALUE" (a block parameter;
   // BLOCK may be dotted through subsystems). VALUE is YAML.
   std::vector<std::string> sets;
+  // More overrides, already parsed; applied after `sets`.
+  std::vector<ValueOverride> overrides;
+  // Overrides of the top-level file's `simulation:` settings, key by key (a mapping), or null.
+  const YNode* simulation = nullptr;
+  // Where diagram files come from: read and parsed once for many compiles, or (null) from disk.
+  std::shared_ptr<DiagramFileCache> file_cache;
 };
 
 // Every error is a located DiagramError.

@@ -12,6 +12,7 @@
 #include "engine/block_registry.h"
 #include "engine/compiler.h"
 #include "engine/diagram_file.h"
+#include "engine/diagram_file_cache.h"
 #include "engine/expression.h"
 #include "engine/structural_blocks.h"
 
@@ -67,7 +68,9 @@ std::string Trim(const std::string& s) {
 
 class Flattener {
  public:
-  explicit Flattener(FlatDiagram* out) : out_(out) { RegisterStructuralBlocks(); }
+  Flattener(FlatDiagram* out, const CompileOptions& options) : out_(out), options_(options) {
+    RegisterStructuralBlocks();
+  }
 
   // The top-level file is open too: a subsystem naming it is a cycle.
   void OpenRoot(const std::string& canonical) { include_stack_.push_back(canonical); }
@@ -76,7 +79,9 @@ class Flattener {
                         const SourceLoc& ref, int depth, const SourceLoc& owner_loc) {
     if (depth > kMaxDepth)
       throw DiagramError(ref, "subsystems nested more than " + std::to_string(kMaxDepth) + " deep");
-    files_.push_back(std::make_unique<DiagramFile>(LoadDiagramFile(path, ref)));
+    files_.push_back(options_.file_cache
+                         ? options_.file_cache->Load(path, ref)
+                         : std::make_shared<const DiagramFile>(LoadDiagramFile(path, ref)));
     const DiagramFile& file = *files_.back();
     workspaces_.push_back(std::make_unique<Workspace>());
     Workspace& ws = *workspaces_.back();
@@ -84,7 +89,7 @@ class Flattener {
     if (depth == 0) {
       out_->name = file.name;
       out_->path = path;
-      out_->settings = ReadSimulationSettings(file.simulation, ws, {path, 1, 1});
+      out_->settings = ReadTopSettings(file, ws);
     }
 
     std::map<std::string, LocalEntity> local;
@@ -122,6 +127,12 @@ class Flattener {
     std::string name = Trim(arg.substr(0, eq));
     YNode value = ParseYaml(arg.substr(eq + 1), "--set " + name);
     if (value.is_null()) throw DiagramError(loc, "--set " + name + ": the value is empty");
+    AddOverride(name, std::move(value), loc, top);
+  }
+
+  // One override of the top-level file: NAME, BLOCK.PARAM or SUB.NAME.
+  static void AddOverride(const std::string& name, YNode value, const SourceLoc& loc,
+                          FileOverrides* top) {
     size_t dot = name.find('.');
     if (dot == std::string::npos) {
       if (!IsValidName(name)) throw DiagramError(loc, "--set: '" + name + "' is not a name");
@@ -133,6 +144,17 @@ class Flattener {
 
  private:
   static constexpr int kMaxDepth = 2000;
+
+  // The top file's settings, with the caller's overrides (a sweep's `simulation:`) key by key.
+  SimulationSettings ReadTopSettings(const DiagramFile& file, const Workspace& ws) {
+    const SourceLoc file_loc{file.path, 1, 1};
+    if (options_.simulation == nullptr)
+      return ReadSimulationSettings(file.simulation, ws, file_loc);
+    YNode merged = file.simulation ? *file.simulation : YNode::Mapping(file_loc);
+    for (size_t i = 0; i < options_.simulation->size(); ++i)
+      merged.Set(options_.simulation->keys()[i], options_.simulation->items()[i]);
+    return ReadSimulationSettings(&merged, ws, file_loc);
+  }
 
   void EvaluateWorkspace(const DiagramFile& file, FileOverrides& overrides, Workspace& ws) {
     if (file.parameters != nullptr) {
@@ -502,7 +524,8 @@ class Flattener {
   }
 
   FlatDiagram* out_;
-  std::vector<std::unique_ptr<DiagramFile>> files_;
+  const CompileOptions& options_;
+  std::vector<std::shared_ptr<const DiagramFile>> files_;
   std::vector<std::unique_ptr<Workspace>> workspaces_;
   std::vector<std::string> include_stack_;
 };
@@ -513,7 +536,9 @@ FlatDiagram FlattenDiagram(const std::string& path, const CompileOptions& option
   FlatDiagram flat;
   FileOverrides top;
   for (const std::string& s : options.sets) Flattener::AddSet(s, &top);
-  Flattener flattener(&flat);
+  for (const ValueOverride& o : options.overrides)
+    Flattener::AddOverride(o.name, o.value, o.loc, &top);
+  Flattener flattener(&flat, options);
   std::error_code ec;
   std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
   flattener.OpenRoot(ec ? path : canonical);

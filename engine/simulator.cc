@@ -98,6 +98,8 @@ class Simulator::Impl {
     return stats_;
   }
 
+  const SimulationStats& stats() const { return stats_; }
+
   const std::vector<std::string>& output_files() const {
     static const std::vector<std::string> kNone;
     return recorder_ ? recorder_->paths() : kNone;
@@ -502,5 +504,6 @@ Simulator::Simulator(CompiledDiagram& cd, RunOptions options)
 Simulator::~Simulator() = default;
 SimulationStats Simulator::Run() { return impl_->Run(); }
 const std::vector<std::string>& Simulator::output_files() const { return impl_->output_files(); }
+const SimulationStats& Simulator::stats() const { return impl_->stats(); }
 
 }  // namespace wiresim

@@ -65,6 +65,8 @@ class Simulator {
   // directory that cannot be written is a DiagramError before anything runs.
   SimulationStats Run();
   const std::vector<std::string>& output_files() const;
+  // The statistics of the last Run(), also after it threw (the steps taken up to a failure).
+  const SimulationStats& stats() const;
 
  private:
   class Impl;

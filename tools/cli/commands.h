@@ -41,6 +41,15 @@ int Report(const std::string& dir, const std::string& diagram);
 // The compiled diagram as Graphviz DOT (`wiresim graph`).
 std::string DiagramDot(const CompiledDiagram& cd);
 
+struct SweepArgs {
+  std::string sweep;
+  std::string output_dir = "out";
+  int jobs = 0;  // 0: the number of cores
+  bool resume = false, dry_run = false, quiet = false;
+  std::string shard;  // "I/N": every N-th run from I
+};
+int Sweep(const SweepArgs& args);
+
 // Prints a DiagramError as FILE:LINE:COL: error: MESSAGE and returns 2.
 int ReportDiagramError(const std::exception& e);
 

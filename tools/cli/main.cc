@@ -69,6 +69,17 @@ int main(int argc, char** argv) {
   CLI::App* schema =
       app.add_subcommand("schema", "the JSON Schema of the diagram file, for editors");
   schema->add_flag("--sweep", sweep_schema, "the schema of the sweep file instead");
+  SweepArgs sweep_args;
+  CLI::App* sweep = app.add_subcommand(
+      "sweep", "run a sweep file (grid, Monte Carlo); one row per run in DIR/summary.csv");
+  sweep->add_option("sweep", sweep_args.sweep, "the sweep file")->required();
+  sweep->add_option("-o,--output", sweep_args.output_dir, "output directory (default out)");
+  sweep->add_option("--jobs", sweep_args.jobs, "worker threads (default: the number of cores)")
+      ->check(CLI::PositiveNumber);
+  sweep->add_flag("--resume", sweep_args.resume, "keep the rows in DIR/summary.csv, run the rest");
+  sweep->add_flag("--dry-run", sweep_args.dry_run, "print the run table; run nothing");
+  sweep->add_option("--shard", sweep_args.shard, "I/N: only every N-th run from I (job arrays)");
+  sweep->add_flag("-q,--quiet", sweep_args.quiet, "no progress bar, no summary line");
 
   std::string run_dir;
   CLI::App* plot = app.add_subcommand(
@@ -101,5 +112,6 @@ int main(int argc, char** argv) {
   if (schema->parsed()) return Schema(sweep_schema);
   if (plot->parsed()) return Plot(run_dir);
   if (report->parsed()) return Report(run_dir, report_diagram);
+  if (sweep->parsed()) return Sweep(sweep_args);
   return 2;
 }

@@ -1,0 +1,89 @@
+#include "engine/scope_data.h"
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+#include "engine/compiled_diagram.h"
+#include "engine/evaluator.h"
+#include "engine/recorder.h"
+#include "engine/value.h"
+
+namespace wiresim {
+
+int ScopeData::Scope::FindColumn(const std::string& column) const {
+  for (size_t c = 0; c < columns.size(); ++c)
+    if (columns[c] == column) return static_cast<int>(c);
+  return -1;
+}
+
+std::vector<double> ScopeData::Scope::Column(int c) const {
+  std::vector<double> out;
+  const size_t n = columns.size();
+  out.reserve(rows());
+  for (size_t r = 0; r < rows(); ++r) out.push_back(values[r * n + static_cast<size_t>(c)]);
+  return out;
+}
+
+int ScopeData::AddScope(std::string name, std::vector<std::string> columns) {
+  scopes_.push_back({std::move(name), std::move(columns), {}});
+  return static_cast<int>(scopes_.size()) - 1;
+}
+
+void ScopeData::AppendRow(int scope, double t, std::span<const double> values) {
+  std::vector<double>& v = scopes_[scope].values;
+  v.push_back(t);
+  v.insert(v.end(), values.begin(), values.end());
+}
+
+const ScopeData::Scope* ScopeData::Find(const std::string& name) const {
+  for (const Scope& s : scopes_)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+void ScopeData::WriteCsv(const std::string& dir) const {
+  std::filesystem::create_directories(dir);
+  for (const Scope& s : scopes_) {
+    std::string text;
+    for (size_t c = 0; c < s.columns.size(); ++c) text += (c ? "," : "") + s.columns[c];
+    text += '\n';
+    const size_t n = s.columns.size();
+    for (size_t r = 0; r < s.rows(); ++r) {
+      for (size_t c = 0; c < n; ++c) text += (c ? "," : "") + FormatDouble(s.values[r * n + c]);
+      text += '\n';
+    }
+    const std::string path = (std::filesystem::path(dir) / (s.name + ".csv")).string();
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+  }
+}
+
+ScopeCapture::ScopeCapture(const CompiledDiagram& cd, ScopeData* out) : out_(out) {
+  for (size_t b = 0; b < cd.flat.blocks.size(); ++b) {
+    const Block& block = *cd.flat.blocks[b].block;
+    if (!block.records_inputs()) continue;
+    const int scope =
+        out_->AddScope(cd.flat.blocks[b].name, Recorder::ColumnNames(cd, static_cast<int>(b)));
+    sources_.push_back({static_cast<int>(b), block.record_decimation(), scope, -kInfinity});
+  }
+}
+
+void ScopeCapture::Record(const Evaluator& ev, double t, long grid_index, bool force) {
+  for (Source& s : sources_) {
+    if (!force && grid_index % s.decimation != 0) continue;
+    if (t <= s.last_time) continue;  // never two rows at one instant, as in the CSV
+    s.last_time = t;
+    row_.clear();
+    const Block& b = *ev.diagram().flat.blocks[s.block].block;
+    for (size_t i = 0; i < b.inputs().size(); ++i)
+      for (double v : ev.input(s.block, static_cast<int>(i))) row_.push_back(v);
+    out_->AppendRow(s.scope, t, row_);
+  }
+}
+
+}  // namespace wiresim

@@ -1,0 +1,26 @@
+// Runs of a sweep on worker threads. Results come back on the calling thread, in the order the
+// runs finish (the SweepOutput puts them in run order); nothing of a run depends on which
+// thread carried it out.
+#pragma once
+
+#include <csignal>
+#include <functional>
+#include <vector>
+
+#include "engine/sweep_runner.h"
+
+namespace wiresim {
+
+struct ExecuteOptions {
+  int jobs = 1;
+  // Set by a signal handler: running runs stop (their results are dropped), no new one starts.
+  const volatile std::sig_atomic_t* interrupt = nullptr;
+  // Called on the calling thread about ten times a second (progress bars).
+  std::function<void()> tick;
+};
+
+// Carries out `runs`. Returns false when interrupted (every result handed over is complete).
+bool ExecuteRuns(const SweepRunner& runner, const std::vector<long>& runs,
+                 const ExecuteOptions& options, const std::function<void(RunResult)>& on_result);
+
+}  // namespace wiresim

@@ -1,0 +1,172 @@
+#include "engine/sweep_output.h"
+
+#include <filesystem>
+#include <sstream>
+
+#include "engine/diagnostics.h"
+#include "engine/sha256.h"
+
+namespace wiresim {
+
+namespace {
+
+std::string ReadWhole(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string Join(const std::string& dir, const std::string& name) {
+  return (std::filesystem::path(dir) / name).string();
+}
+
+// The run number a row starts with, or -1.
+long RunOf(const std::string& record) {
+  long run = 0;
+  size_t k = 0;
+  for (; k < record.size() && record[k] >= '0' && record[k] <= '9'; ++k)
+    run = run * 10 + (record[k] - '0');
+  return k == 0 || k > 12 || k >= record.size() || record[k] != ',' ? -1 : run;
+}
+
+}  // namespace
+
+std::vector<std::string> CsvRecords(const std::string& text) {
+  std::vector<std::string> records;
+  bool quoted = false;
+  size_t start = 0;
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '"') quoted = !quoted;
+    if (text[i] == '\n' && !quoted) {
+      records.push_back(text.substr(start, i + 1 - start));
+      start = i + 1;
+    }
+  }
+  return records;
+}
+
+SweepOutput::SweepOutput(const SweepFile& sweep, std::string dir,
+                         std::function<bool(long)> expected)
+    : sweep_(sweep), dir_(std::move(dir)), expected_(std::move(expected)) {}
+
+void SweepOutput::LoadExisting() {
+  const std::string summary_path = Join(dir_, "summary.csv");
+  if (!std::filesystem::exists(summary_path)) return;
+  const SourceLoc where{summary_path, 0, 0};
+  CheckInputDigests(dir_, sweep_.path);
+  std::vector<std::string> records = CsvRecords(ReadWhole(summary_path));
+  if (records.empty() || records[0] != SummaryHeader(sweep_))
+    throw DiagramError(where,
+                       "--resume: the summary's header is not this sweep's; refusing to mix");
+  const long total = sweep_.total_runs();
+  for (size_t i = 1; i < records.size(); ++i) {
+    const long run = RunOf(records[i]);
+    if (run < 0 || run >= total || !expected_(run))
+      throw DiagramError({summary_path, static_cast<int>(i + 1), 1},
+                         "--resume: a row that is not a run of this sweep");
+    rows_[run].summary = records[i];
+  }
+  for (const std::string& m : CsvRecords(ReadWhole(Join(dir_, "messages.csv")))) {
+    const long run = RunOf(m);
+    if (run >= 0 && rows_.count(run)) rows_[run].message = m;
+  }
+}
+
+void SweepOutput::Begin() {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec || !std::filesystem::is_directory(dir_))
+    throw DiagramError(
+        {}, "cannot create output directory '" + dir_ + "'" + (ec ? ": " + ec.message() : ""));
+  summary_.open(Join(dir_, "summary.csv"), std::ios::binary | std::ios::trunc);
+  messages_.open(Join(dir_, "messages.csv"), std::ios::binary | std::ios::trunc);
+  if (!summary_ || !messages_) throw DiagramError({}, "cannot write the summary in '" + dir_ + "'");
+  summary_ << SummaryHeader(sweep_);
+  messages_ << "run,status,message\n";
+  WriteReady();
+}
+
+void SweepOutput::Add(const RunResult& r) {
+  if (r.kept) r.kept->WriteCsv(Join(Join(dir_, "runs"), std::to_string(r.run)));
+  rows_[r.run] = {SummaryRow(sweep_, r), MessageRow(r)};
+  WriteReady();
+}
+
+void SweepOutput::WriteRows(const Rows& rows) {
+  summary_ << rows.summary;
+  messages_ << rows.message;
+}
+
+void SweepOutput::WriteReady() {
+  const long total = sweep_.total_runs();
+  bool wrote = false;
+  while (next_ < total) {
+    auto it = rows_.find(next_);
+    if (it != rows_.end()) {
+      WriteRows(it->second);
+      wrote = true;
+    } else if (expected_(next_)) {
+      break;
+    }
+    ++next_;
+  }
+  if (wrote) {
+    summary_.flush();
+    messages_.flush();
+    if (!summary_ || !messages_)
+      throw std::runtime_error("cannot write the summary in '" + dir_ + "'");
+  }
+}
+
+void SweepOutput::Finish() {
+  for (auto it = rows_.lower_bound(next_); it != rows_.end(); ++it) WriteRows(it->second);
+  next_ = sweep_.total_runs();
+  summary_.close();
+  messages_.close();
+  if (!summary_ || !messages_)
+    throw std::runtime_error("cannot write the summary in '" + dir_ + "'");
+}
+
+void WriteInputDigests(const std::string& dir, const std::string& sweep_path,
+                       const std::vector<std::string>& files) {
+  std::string text = Sha256OfFile(sweep_path) + "  " + sweep_path + "\n";
+  for (const std::string& f : files) text += Sha256OfFile(f) + "  " + f + "\n";
+  std::ofstream out(Join(dir, "inputs.sha256"), std::ios::binary | std::ios::trunc);
+  out << text;
+  out.flush();
+  if (!out) throw std::runtime_error("cannot write '" + Join(dir, "inputs.sha256") + "'");
+}
+
+void CheckInputDigests(const std::string& dir, const std::string& sweep_path) {
+  const std::string path = Join(dir, "inputs.sha256");
+  const SourceLoc where{path, 0, 0};
+  std::ifstream in(path);
+  if (!in)
+    throw DiagramError({Join(dir, "summary.csv"), 0, 0},
+                       "--resume: no inputs.sha256 beside the summary; cannot tell which inputs "
+                       "made it, refusing to mix");
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    const size_t sep = line.find("  ");
+    if (sep != 64) throw DiagramError({path, n, 1}, "--resume: not a 'DIGEST  PATH' line");
+    const std::string digest = line.substr(0, 64), file = line.substr(66);
+    // The sweep file is compared by contents whatever path names it now.
+    const std::string now_path = n == 1 ? sweep_path : file;
+    std::string now;
+    try {
+      now = Sha256OfFile(now_path);
+    } catch (const std::runtime_error&) {
+      now = "missing";
+    }
+    if (now != digest)
+      throw DiagramError({path, n, 67}, "--resume: '" + now_path +
+                                            "' is not what the summary was made from (its "
+                                            "SHA-256 differs); refusing to mix results");
+  }
+  if (n == 0) throw DiagramError(where, "--resume: inputs.sha256 is empty");
+}
+
+}  // namespace wiresim

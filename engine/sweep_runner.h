@@ -1,0 +1,61 @@
+// Carrying out the runs of a sweep: each run applies its overrides as --set does, compiles the
+// diagram (from files read and parsed once), simulates with the Scopes captured in memory, and
+// computes its metrics. Run() may be called from many threads at once.
+#pragma once
+
+#include <csignal>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/diagram_file_cache.h"
+#include "engine/scope_data.h"
+#include "engine/sweep_file.h"
+#include "engine/sweep_table.h"
+
+namespace wiresim {
+
+enum class RunStatus { kOk, kStopped, kFailed, kInvalid };
+const char* RunStatusName(RunStatus s);
+
+struct RunResult {
+  long run = 0;
+  RunStatus status = RunStatus::kOk;
+  double end_time = 0;
+  long steps = 0;
+  std::vector<std::optional<double>> metrics;  // parallel to SweepFile::metrics
+  std::string message;                         // of a failed or invalid run
+  std::unique_ptr<ScopeData> kept;             // the Scope data, when `keep` selects the run
+};
+
+class SweepRunner {
+ public:
+  explicit SweepRunner(const SweepFile& sweep);
+
+  // The checks before any run: the diagram compiles with `set` applied, every name names
+  // something, every metric names a Scope column and its arguments evaluate. Throws the first
+  // DiagramError.
+  void Validate();
+
+  // Carries out run `run`. A run's own failure is its status; an interrupt (the flag set by a
+  // signal) throws InterruptedError.
+  RunResult Run(long run, const volatile std::sig_atomic_t* interrupt = nullptr) const;
+
+  const SweepFile& sweep() const { return sweep_; }
+  const std::shared_ptr<DiagramFileCache>& cache() const { return cache_; }
+
+ private:
+  void ComputeMetrics(const RunPoint& point, const ScopeData& data, RunResult* r) const;
+
+  const SweepFile& sweep_;
+  std::shared_ptr<DiagramFileCache> cache_;
+};
+
+// The summary's header line and a run's row (each ending in a newline).
+std::string SummaryHeader(const SweepFile& sweep);
+std::string SummaryRow(const SweepFile& sweep, const RunResult& r);
+// A messages.csv row ("run,status,message\n"), or "" for a run without a message.
+std::string MessageRow(const RunResult& r);
+
+}  // namespace wiresim
