@@ -52,7 +52,10 @@ void ScopeData::WriteCsv(const std::string& dir) const {
     text += '\n';
     const size_t n = s.columns.size();
     for (size_t r = 0; r < s.rows(); ++r) {
-      for (size_t c = 0; c < n; ++c) text += (c ? "," : "") + FormatDouble(s.values[r * n + c]);
+      for (size_t c = 0; c < n; ++c) {
+        if (c) text += ',';
+        text += FormatDouble(s.values[r * n + c]);
+      }
       text += '\n';
     }
     const std::string path = (std::filesystem::path(dir) / (s.name + ".csv")).string();
