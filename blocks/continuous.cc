@@ -656,6 +656,7 @@ class Pid : public Block {
     x[1] = 0;
     saturation_ = Saturation::kNone;
     stopped_ = false;
+    crossed_at_ = std::nan("");
   }
 
   void CalcOutputs(Context& ctx) override {
@@ -708,7 +709,13 @@ class Pid : public Block {
     } else if (v < lower_ || (v == lower_ && ie <= 0)) {
       s = Saturation::kLower;
     }
-    const bool stopped = StopFor(s, ie);
+    // Right after a located crossing, an output exactly on a limit keeps the saturation the
+    // crossing chose, and I e exactly zero keeps the stop it chose (the engine hands such
+    // crossings at the start, too).
+    const bool just_crossed = crossed_at_ == ctx.time();
+    if (just_crossed && (v == upper_ || v == lower_)) s = saturation_;
+    const bool keep = just_crossed && ie == 0 && s == saturation_;
+    const bool stopped = keep ? stopped_ : StopFor(s, ie);
     const bool changed = s != saturation_ || stopped != stopped_;
     saturation_ = s;
     stopped_ = stopped;
@@ -717,6 +724,7 @@ class Pid : public Block {
 
   void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
     if (!locate_) return;
+    crossed_at_ = ctx.time();
     switch (saturation_) {
       case Saturation::kNone:
         if (directions[0] > 0) saturation_ = Saturation::kUpper;
@@ -770,6 +778,7 @@ class Pid : public Block {
   bool locate_ = false;
   Saturation saturation_ = Saturation::kNone;
   bool stopped_ = false;
+  double crossed_at_ = std::nan("");  // time of the last located crossing
 };
 
 BlockTypeInfo PidInfo() {

@@ -152,30 +152,55 @@ class Simulator::Impl {
   // blocks.md: an input exactly on a threshold at the start counts as a crossing in the
   // direction it leaves the threshold, so no step is integrated with the threshold's mode.
   // The direction is read a short time later along the predicted trajectory
-  // x(t0 + d) = x0 + d x'(t0), with the modes of the start.
+  // (Heun's prediction from x0, PredictState), with the modes of the start.
+  // A mode chosen by one such crossing may let another function leave zero (a PID whose
+  // integrator is released, and then its output leaves the limit): a few passes.
   void ApplyStartRule(double t0) {
+    std::vector<char> handled(nz_, 0);
+    for (int pass = 0; pass < 3 && !Finished(); ++pass)
+      if (!StartRulePass(t0, &handled)) return;
+  }
+
+  // One pass: true when some function got a direction (and the blocks were told).
+  bool StartRulePass(double t0, std::vector<char>* handled) {
     std::vector<int> pending;
     for (int i = 0; i < nz_; ++i)
-      if (locator_.left()[i] == 0) pending.push_back(i);
-    if (pending.empty()) return;
+      if (locator_.left()[i] == 0 && !(*handled)[i]) pending.push_back(i);
+    if (pending.empty()) return false;
     std::fill(dirs_.begin(), dirs_.end(), 0);
     Derivatives(t0, x_.data(), xdot_.data());
     const double horizon = NextEventTime(t0, nullptr) - t0;
     for (double d : {1e-10, 1e-7, 1e-4}) {
       d *= std::max(1.0, std::abs(t0));
       if (d >= 0.5 * horizon) break;
-      for (int k = 0; k < n_; ++k) xtmp_[k] = x_[k] + d * xdot_[k];
+      PredictState(t0, d);
       ZeroCrossingsAt(t0 + d, xtmp_.data(), g_.data());
       for (int i : pending)
         if (dirs_[i] == 0 && g_[i] != 0) dirs_[i] = g_[i] > 0 ? 1 : -1;
     }
-    if (std::all_of(dirs_.begin(), dirs_.end(), [](int d) { return d == 0; })) return;
+    bool any = false;
+    for (int i : pending)
+      if (dirs_[i] != 0) {
+        (*handled)[i] = 1;
+        any = true;
+      }
+    if (!any) return false;
     EvaluateMinor(t0, x_.data());
     HandleRoots(t0);
     SettleModes();
     ev_.CompleteMajorStep();
     CheckStop(t0);
     Restart(t0);
+    return true;
+  }
+
+  // xtmp_ = x(t0 + d) by Heun's method from xdot_ = x'(t0): second order, so that a state
+  // whose derivative is zero at t0 but not after (an integrator of sin t) is seen to move.
+  void PredictState(double t0, double d) {
+    for (int k = 0; k < n_; ++k) xtmp_[k] = x_[k] + d * xdot_[k];
+    std::vector<double> f_end(n_);
+    Derivatives(t0 + d, xtmp_.data(), f_end.data());
+    for (int k = 0; k < n_; ++k) xtmp_[k] = x_[k] + 0.5 * d * (xdot_[k] + f_end[k]);
   }
 
   // ---- one pass of the loop ----

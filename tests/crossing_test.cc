@@ -249,3 +249,34 @@ connections:
 
 }  // namespace
 }  // namespace wiresim
+
+namespace wiresim {
+namespace {
+
+// A PID (I = 1, upper 0) whose output starts on the limit with e = -sin t: I e leaves zero
+// inwards, which releases the integrator; then the output leaves the limit downwards. Both
+// crossings happen at the start, so the output is cos t - 1 from the first step on.
+TEST(CrossingTest, PidStartingOnItsLimitIsReleasedAtTheStart) {
+  RunResult r = RunYaml(R"(wiresim: 1
+simulation: {stop_time: 3, rel_tol: 1e-10, abs_tol: 1e-12}
+blocks:
+  e: {type: Sine, amplitude: -1}
+  pid: {type: PID, P: 0, I: 1, upper: 0}
+  free: {type: Integrator}
+  scope: {type: Scope, inputs: [u, free]}
+connections:
+  - e -> pid, free
+  - pid -> scope.u
+  - free -> scope.free
+)");
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  const ScopeData& s = Scope(r);
+  std::vector<double> t = s.Column("time"), u = s.Column("u"), free = s.Column("free");
+  for (size_t i = 0; i < t.size(); ++i) {
+    EXPECT_NEAR(u[i], std::cos(t[i]) - 1, 1e-8) << "t=" << t[i];
+    EXPECT_NEAR(u[i], free[i], 1e-13) << "t=" << t[i];
+  }
+}
+
+}  // namespace
+}  // namespace wiresim
