@@ -226,3 +226,53 @@ TEST(SweepCli, ResumeKeepsTheRowsAndRunsTheRestAndRefusesChangedInputs) {
 
 }  // namespace
 }  // namespace wiresim
+
+namespace wiresim {
+namespace {
+
+// A lightly damped oscillator driven at resonance: about 20 ms a run.
+constexpr const char* kOscillator = R"(wiresim: 1
+parameters: {w: 10}
+simulation: {stop_time: 60}
+blocks:
+  u: {type: Sine, amplitude: 1, frequency: w}
+  g: {type: TransferFcn, num: [1], den: [1, 0.1, 100]}
+  scope: {type: Scope, inputs: [y]}
+connections:
+  - u -> g
+  - g -> scope.y
+)";
+
+TEST(SweepCli, InterruptLeavesCompleteRowsAndResumeFinishesTheSameSummary) {
+  std::string dir = TempDir();
+  Write(dir, "osc.yaml", kOscillator);
+  Write(dir, "s.yaml",
+        "wiresim_sweep: 1\ndiagram: osc.yaml\ngrid: {w: {from: 9, to: 11, count: 20}}\n"
+        "metrics: {peak: max_abs(scope.y)}\n");
+  const std::string cmd = "'" + std::string(WIRESIM_BINARY) + "' sweep s.yaml -q --jobs 2 ";
+  // Started in the background and interrupted a moment later.
+  const std::string script = "cd '" + dir + "' && (" + cmd +
+                             "-o cut & pid=$!; sleep 0.3; kill -INT $pid; wait $pid; echo $? > "
+                             "status)";
+  ASSERT_EQ(std::system(script.c_str()), 0);
+  const int status = std::stoi(ReadAll(dir + "/status"));
+  const std::string cut = ReadAll(dir + "/cut/summary.csv");
+  ASSERT_EQ(RunCli("sweep s.yaml -q -o full", dir).exit_status, 0);
+  const std::string full = ReadAll(dir + "/full/summary.csv");
+  if (status == 0) GTEST_SKIP() << "the sweep finished before the signal";
+  EXPECT_EQ(status, 130);
+  // Every row written is a whole row of the uninterrupted summary, and some runs are missing.
+  ASSERT_FALSE(cut.empty());
+  EXPECT_EQ(cut.back(), '\n');
+  std::istringstream rows(cut);
+  int n = 0;
+  for (std::string line; std::getline(rows, line); ++n)
+    EXPECT_NE(full.find(line + "\n"), std::string::npos) << line;
+  EXPECT_LT(n, 21);
+  auto r = RunCli("sweep s.yaml -q -o cut --resume --jobs 2", dir);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_EQ(ReadAll(dir + "/cut/summary.csv"), full);
+}
+
+}  // namespace
+}  // namespace wiresim
