@@ -166,6 +166,9 @@ class Block {
   // Resolves inherited widths from known ones. The default treats the block as elementwise:
   // every inherited port takes the common width of the others, and width-1 inputs broadcast.
   virtual void PropagateWidths(WidthContext& ctx);
+  // That elementwise width rule, for blocks (and blocks/kit.h) overriding PropagateWidths that
+  // still want it.
+  static void PropagateElementwise(WidthContext& ctx);
   // Called once every width is fixed: declare states and zero crossings here.
   virtual void Setup() {}
 
@@ -216,8 +219,6 @@ class Block {
   // The variable-step solvers never step further than this (a delay's length).
   void DeclareMaxStep(double max_step_sec) { max_step_sec_ = max_step_sec; }
 
-  // Elementwise width rule, for blocks overriding PropagateWidths that still want it.
-  static void PropagateElementwise(WidthContext& ctx);
 
  private:
   std::vector<InputPort> inputs_;

@@ -18,20 +18,21 @@ namespace wiresim {
 
 // One port as the catalogue describes it (the real ports may depend on parameters).
 struct PortDoc {
-  std::string name;         // "in", "in1..inN", "x"
-  std::string width;        // "inherited", "1", "rows of gain", ...
-  std::string feedthrough;  // "yes", "no", "when deg num = deg den" (inputs only)
-  std::string description;
+  std::string name{};         // "in", "in1..inN", "x"
+  std::string width{};        // "inherited", "1", "rows of gain", ...
+  std::string feedthrough{};  // "yes", "no", "when deg num = deg den" (inputs only)
+  std::string description{};
 };
 
+// Written with designated initializers (blocks/kit.h); every field has a default.
 struct BlockTypeInfo {
-  std::string name;
-  std::string family;  // Sources, Math and routing, Continuous, Discrete, Sinks, Structure, ...
-  std::string description;  // one paragraph
-  std::vector<ParamSpec> params;
-  std::vector<PortDoc> inputs;
-  std::vector<PortDoc> outputs;
-  std::function<std::unique_ptr<Block>(const BlockParams&)> factory;
+  std::string name{};
+  std::string family{};  // Sources, Math and routing, Continuous, Discrete, Sinks, Structure, ...
+  std::string description{};  // one paragraph
+  std::vector<ParamSpec> params{};
+  std::vector<PortDoc> inputs{};
+  std::vector<PortDoc> outputs{};
+  std::function<std::unique_ptr<Block>(const BlockParams&)> factory{};
   // Structural types (Subsystem, Inport, Outport) are handled by the compiler itself.
   bool structural = false;
 

@@ -28,13 +28,15 @@ enum class ParamKind {
 
 // One parameter a block type accepts. `default_text` is how the default reads in the catalogue;
 // the default itself is `default_value` (parsed as YAML) unless `required`.
+// Every field has a default, so that a designated initializer names only what it sets:
+//   {.name = "upper", .default_value = ".inf", .description = "...", .allow_non_finite = true}
 struct ParamSpec {
-  std::string name;
+  std::string name{};
   ParamKind kind = ParamKind::kScalar;
-  std::string default_value;  // YAML text; empty with required = true
+  std::string default_value{};  // YAML text; empty with required = true
   bool required = false;
-  std::string unit;  // "s", "rad/s", "" for none
-  std::string description;
+  std::string unit{};  // "s", "rad/s", "" for none
+  std::string description{};
   bool allow_non_finite = false;  // .inf allowed (limits)
   // kText only: the texts allowed (a mode or a method); empty allows any text. The compiler
   // rejects any other text, located; `wiresim schema` lists them as an enumeration.
