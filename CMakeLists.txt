@@ -100,7 +100,7 @@ if(WIRESIM_BUILD_TESTS)
   find_package(GTest REQUIRED)
   include(GoogleTest)
   file(GLOB WIRESIM_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
-  add_executable(wiresim_tests ${WIRESIM_TEST_SOURCES} tests/test_util.cc)
+  add_executable(wiresim_tests ${WIRESIM_TEST_SOURCES} tests/test_util.cc tests/block_harness.cc)
   target_link_libraries(wiresim_tests PRIVATE wiresim_blocks wiresim_engine wiresim_analysis
                         GTest::gtest GTest::gtest_main)
   target_compile_definitions(wiresim_tests PRIVATE

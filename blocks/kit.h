@@ -1,0 +1,210 @@
+// The block-author kit: what every block file of blocks/ shares. Read this before writing a block.
+//
+// A block type is a class derived from Block (engine/block.h: the protocol and the order of the
+// calls) plus a description registered by name. With the kit, a new block file reads:
+//
+//   #include "blocks/kit.h"
+//   namespace wiresim {
+//   namespace {
+//   class DeadZone : public Block {
+//    public:
+//     explicit DeadZone(const BlockParams& p)
+//         : zero_crossing_(p.Bool("zero_crossing")), band_(kit::ReadBand(p, "start", "end")) {
+//       DeclareInput("in");
+//       DeclareOutput("out");
+//     }
+//     void Setup() override { width_ = kit::ResolvedWidth(*this); ... }
+//     ...
+//   };
+//   BlockTypeInfo DeadZoneInfo() {
+//     return kit::Describe<DeadZone>({
+//         .name = "DeadZone",
+//         .family = "Nonlinearities",
+//         .description = "...",           // one paragraph; it becomes docs/blocks.md
+//         .params = {{.name = "start", .default_value = "-0.5", .description = "..."},
+//                    kit::ZeroCrossingParam()},
+//         .inputs = {{.name = "in", .width = "inherited", .feedthrough = "yes", .description =
+//         "u"}}, .outputs = {{.name = "out", .width = "width of in", .description = "..."}},
+//     });
+//   }
+//   WIRESIM_REGISTER_BLOCK(DeadZoneInfo);
+//   }  // namespace
+//   }  // namespace wiresim
+//
+// Rules the kit encodes (blocks.md version 2):
+// - Write BlockTypeInfo, ParamSpec and PortDoc with designated initializers (named fields, in
+//   their declaration order), never positionally: `{"upper", ParamKind::kScalar, ".inf", false,
+//   "", "...", true}` cannot be read without counting.
+// - Register with kit::Describe<Class>(info) and WIRESIM_REGISTER_BLOCK: Describe fills the
+//   factory and parses every default once, at registration (a default that is not YAML, or a
+//   required parameter with a default, fails every test at start-up, not a user's diagram).
+// - Read and check parameters in the constructor only, with the readers below; they throw
+//   ParamError(name, message), which the compiler turns into FILE:LINE:COL of that parameter
+//   ("block 'x' (Type): parameter 'p': message"). A parameter set that cannot work is an error
+//   there, at compile time, never a wrong run.
+// - Port names and widths: the ports a block declares with its example parameters must be the
+//   ones its PortDoc entries name (tests/block_ports_test.cc checks it); "in1..inN" documents
+//   numbered ports.
+// - ZC blocks take kit::ZeroCrossingParam(); with it false they evaluate directly, without modes
+//   or events. Their modes use kit::ElementModes, which carries the rule for an input sitting
+//   exactly on a threshold.
+// - Test a block directly with tests/block_harness.h, and end to end with a diagram.
+#pragma once
+
+#include <cmath>
+#include <initializer_list>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "engine/block.h"
+#include "engine/block_registry.h"
+#include "engine/params.h"
+#include "engine/value.h"
+
+namespace wiresim::kit {
+
+// ---- Registration -------------------------------------------------------------------------
+
+// Checks `info` (unique parameter names; required parameters have no default; every default
+// parses as YAML) and throws std::logic_error naming the type otherwise.
+void CheckInfo(const BlockTypeInfo& info);
+
+// `info` with its factory: a new B(params). The one registration style of blocks/.
+template <class B>
+BlockTypeInfo Describe(BlockTypeInfo info) {
+  info.factory = [](const BlockParams& p) -> std::unique_ptr<Block> {
+    return std::make_unique<B>(p);
+  };
+  CheckInfo(info);
+  return info;
+}
+
+// The `zero_crossing` parameter every ZC block takes (default true).
+inline ParamSpec ZeroCrossingParam() { return wiresim::ZeroCrossingParam(); }
+
+// A text parameter that is one of `options`; the first is the default. Its description lists
+// them, so the catalogue cannot forget one. Read it with Choice().
+ParamSpec ChoiceParam(const std::string& name, std::vector<std::string> options,
+                      const std::string& description);
+
+// "block 'name' (Type)": the one way an error names a block.
+std::string BlockLabel(const std::string& name, const std::string& type);
+
+// ---- Parameter readers (in constructors; each throws ParamError naming the parameter) ------
+
+double Finite(const BlockParams& p, const std::string& name);
+double Positive(const BlockParams& p, const std::string& name);     // finite and > 0
+double NonNegative(const BlockParams& p, const std::string& name);  // finite and >= 0
+// A whole number from `lo` to `hi` (a count of ports is 1 to 10000).
+int Count(const BlockParams& p, const std::string& name, int lo = 1, int hi = 10000);
+// The index of the text of `name` in `options` (as given to ChoiceParam).
+int Choice(const BlockParams& p, const std::string& name, const std::vector<std::string>& options);
+
+// A scalar (which applies to every element) or a vector (which fixes the width); a matrix is
+// an error. `finite`: NaN and infinities are errors (else only NaN is).
+struct Broadcast {
+  Eigen::VectorXd values;
+  bool scalar = true;
+  // Element i (any i for a scalar).
+  double at(size_t i) const { return values[scalar ? 0 : static_cast<Eigen::Index>(i)]; }
+  // The width the parameter fixes: kInheritedWidth for a scalar.
+  int width() const { return scalar ? kInheritedWidth : static_cast<int>(values.size()); }
+};
+Broadcast ScalarOrVector(const BlockParams& p, const std::string& name, bool finite = true);
+
+// A vector of at least `min_size` finite values, each larger than the one before.
+Eigen::VectorXd StrictlyIncreasing(const BlockParams& p, const std::string& name, int min_size = 2);
+
+// Limits `lower` <= `upper` (Integrator, PID, DiscreteIntegrator): either may be infinite
+// outwards (upper .inf, lower -.inf), never inwards; NaN and lower > upper are errors.
+struct Limits {
+  double upper = kInfinity;
+  double lower = -kInfinity;
+  bool any_finite() const { return std::isfinite(upper) || std::isfinite(lower); }
+};
+Limits ReadLimits(const BlockParams& p, const std::string& upper_name = "upper",
+                  const std::string& lower_name = "lower");
+
+// ---- Widths (compile time) -----------------------------------------------------------------
+
+// The width of output `j`, in Setup() or later: fixed by the compiler by then.
+int ResolvedWidth(const Block& block, int j = 0);
+
+// The rule of blocks with one elementwise input and output whose width nothing else decides (a
+// loop of integrators and gains): elementwise, else width 1 at the compiler's last stage.
+void PropagateElementwiseElseScalar(WidthContext& ctx);
+
+// Widths of a one-input block whose parameter has n > 1 elements: the output has width n and
+// the input n or 1 (broadcast). `what` names the parameter in the error.
+void PropagateParamWidth(WidthContext& ctx, int n, const std::string& what);
+
+// ---- Run time --------------------------------------------------------------------------------
+
+// Element i of an input that is either full width or a broadcast scalar.
+inline double Element(std::span<const double> u, size_t i) { return u.size() == 1 ? u[0] : u[i]; }
+
+inline int SignOf(double x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
+
+// The region of x in the band [lo, hi]: -1 below, 0 inside, +1 above. Exactly on an edge
+// both adjacent regions give the same (continuous) result, and `preferred` is kept if it is
+// one of them, else the outer one (Saturation, DeadZone, RateLimiter).
+int BandRegion(double x, double lo, double hi, int preferred);
+
+// prefix1 .. prefixN.
+std::vector<std::string> NumberedNames(const std::string& prefix, int n);
+
+// The per-element modes of a ZC block, with blocks.md's rule for thresholds.
+//
+// At every major step a mode follows its input (Follow), except that at the instant of a
+// located crossing (Cross; the start counts as one when the engine reports it so) an input
+// sitting exactly on a threshold keeps the mode the crossing's direction gave it, so that the
+// step integrated next uses the mode the input is going into. An input that stays on the
+// threshold afterwards gets the mode the block gives it there (Sign: 0; a Switch decides by
+// equality).
+//
+// Use:
+//   Setup:              modes_.Resize(width, initial_mode)
+//   Start:              modes_.Reset()
+//   UpdateModes:        changed |= modes_.Follow(i, mode_from_input, on_threshold, ctx.time())
+//   HandleZeroCrossing: if (direction) modes_.Cross(i, mode_after, ctx.time())
+//   CalcOutputs:        modes_[i]
+class ElementModes {
+ public:
+  void Resize(int n, int initial);
+  void Reset();
+  size_t size() const { return mode_.size(); }
+  int operator[](size_t i) const { return mode_[i]; }
+  // Returns true when the mode changed.
+  bool Follow(size_t i, int mode, bool on_threshold, double t);
+  // At a located crossing of element i (or at the start): the mode from now on.
+  void Cross(size_t i, int mode, double t);
+
+ private:
+  int initial_ = 0;
+  std::vector<int> mode_;
+  std::vector<double> crossed_at_;  // time of the last Cross, NaN for none
+};
+
+// The sign of an input as a mode, for Sign, Abs and SlidingMode: -1, 0 or +1 from the input,
+// and at a located crossing where the input is exactly 0, the crossing's direction.
+// `keep_at_zero` (Abs): an input at 0 keeps its mode (either sign gives |0| = 0).
+class SignModes {
+ public:
+  explicit SignModes(bool keep_at_zero = false) : keep_at_zero_(keep_at_zero) {}
+  void Resize(int n) { modes_.Resize(n, keep_at_zero_ ? 1 : 0); }
+  void Reset() { modes_.Reset(); }
+  int operator[](size_t i) const { return modes_[i]; }
+  size_t size() const { return modes_.size(); }
+  bool Follow(std::span<const double> u, double t);
+  void Cross(std::span<const double> u, std::span<const int> directions, double t);
+
+ private:
+  bool keep_at_zero_;
+  ElementModes modes_;
+};
+
+}  // namespace wiresim::kit
