@@ -6,15 +6,23 @@
 //   #include "blocks/kit.h"
 //   namespace wiresim {
 //   namespace {
-//   class DeadZone : public Block {
+//   // DeadZone: 0 inside [start, end], u - end above, u - start below, elementwise.
+//   class DeadZone : public kit::ModalBlock {            // one mode per element, 2 ZC each
 //    public:
 //     explicit DeadZone(const BlockParams& p)
-//         : zero_crossing_(p.Bool("zero_crossing")), band_(kit::ReadBand(p, "start", "end")) {
+//         : ModalBlock(p.Bool("zero_crossing"), 2, 0),
+//           start_(kit::Finite(p, "start")), end_(kit::Finite(p, "end")) {
+//       if (start_ > end_) throw ParamError("start", "must not be above end ...");
 //       DeclareInput("in");
 //       DeclareOutput("out");
 //     }
-//     void Setup() override { width_ = kit::ResolvedWidth(*this); ... }
-//     ...
+//     bool UpdateModes(Context& ctx) override;         // modes_.Follow(...) per element
+//     void CalcZeroCrossings(Context& ctx, std::span<double> g) override;
+//     void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override;
+//     void CalcOutputs(Context& ctx) override;         // from modes_[i] (or directly if
+//                                                      // !zero_crossing())
+//    private:
+//     const double start_, end_;
 //   };
 //   BlockTypeInfo DeadZoneInfo() {
 //     return kit::Describe<DeadZone>({
@@ -22,6 +30,7 @@
 //         .family = "Nonlinearities",
 //         .description = "...",           // one paragraph; it becomes docs/blocks.md
 //         .params = {{.name = "start", .default_value = "-0.5", .description = "..."},
+//                    {.name = "end", .default_value = "0.5", .description = "..."},
 //                    kit::ZeroCrossingParam()},
 //         .inputs = {{.name = "in", .width = "inherited", .feedthrough = "yes", .description =
 //         "u"}}, .outputs = {{.name = "out", .width = "width of in", .description = "..."}},
@@ -30,6 +39,8 @@
 //   WIRESIM_REGISTER_BLOCK(DeadZoneInfo);
 //   }  // namespace
 //   }  // namespace wiresim
+//
+// (blocks/nonlinear.cc has it whole.)
 //
 // Rules the kit encodes (blocks.md version 2):
 // - Write BlockTypeInfo, ParamSpec and PortDoc with designated initializers (named fields, in
@@ -46,8 +57,8 @@
 //   ones its PortDoc entries name (tests/block_ports_test.cc checks it); "in1..inN" documents
 //   numbered ports.
 // - ZC blocks take kit::ZeroCrossingParam(); with it false they evaluate directly, without modes
-//   or events. Their modes use kit::ElementModes, which carries the rule for an input sitting
-//   exactly on a threshold.
+//   or events. An elementwise one derives from kit::ModalBlock; its modes are kit::ElementModes,
+//   which carry the rule for an input sitting exactly on a threshold.
 // - Test a block directly with tests/block_harness.h, and end to end with a diagram.
 #pragma once
 
@@ -187,6 +198,34 @@ class ElementModes {
   int initial_ = 0;
   std::vector<int> mode_;
   std::vector<double> crossed_at_;  // time of the last Cross, NaN for none
+};
+
+// The base of an elementwise ZC block: one mode per element of output 0 (kit::ElementModes)
+// and `functions_per_element` zero-crossing functions each, declared only when
+// `zero_crossing` (usually p.Bool("zero_crossing"), from kit::ZeroCrossingParam()). It sizes
+// the modes in Setup() and resets them in Start(); a derived class that overrides those calls
+// the base's first.
+class ModalBlock : public Block {
+ protected:
+  ModalBlock(bool zero_crossing, int functions_per_element, int initial_mode)
+      : zero_crossing_(zero_crossing),
+        functions_per_element_(functions_per_element),
+        initial_mode_(initial_mode) {}
+
+  void Setup() override {
+    const int w = ResolvedWidth(*this);
+    modes_.Resize(w, initial_mode_);
+    if (zero_crossing_) DeclareZeroCrossings(functions_per_element_ * w);
+  }
+  void Start(Context& /*ctx*/) override { modes_.Reset(); }
+
+  bool zero_crossing() const { return zero_crossing_; }
+  ElementModes modes_;
+
+ private:
+  const bool zero_crossing_;
+  const int functions_per_element_;
+  const int initial_mode_;
 };
 
 // The sign of an input as a mode, for Sign, Abs and SlidingMode: -1, 0 or +1 from the input,

@@ -129,33 +129,20 @@ WIRESIM_REGISTER_BLOCK(RelayInfo);
 // the solver integrates, set at the located crossing (where in1 = in2 exactly, the direction
 // decides), and following the inputs at major steps (an input pair that stays equal gives the
 // relation's value at equality). == and != have no crossing to locate: evaluated directly.
-class RelationalOperator : public Block {
+class RelationalOperator : public kit::ModalBlock {
  public:
   enum class Op { kLess, kLessEqual, kGreater, kGreaterEqual, kEqual, kNotEqual };
 
   explicit RelationalOperator(const BlockParams& p)
-      : op_(static_cast<Op>(kit::Choice(p, "operator", Operators()))) {
-    zero_crossing_ = p.Bool("zero_crossing") && op_ != Op::kEqual && op_ != Op::kNotEqual;
-    DeclareInput("in1");
-    DeclareInput("in2");
-    DeclareOutput("out");
-  }
+      : RelationalOperator(p, static_cast<Op>(kit::Choice(p, "operator", Operators()))) {}
 
   static const std::vector<std::string>& Operators() {
     static const std::vector<std::string> ops = {"<", "<=", ">", ">=", "==", "!="};
     return ops;
   }
 
-  void Setup() override {
-    int w = kit::ResolvedWidth(*this);
-    modes_.Resize(w, 0);
-    if (zero_crossing_) DeclareZeroCrossings(w);
-  }
-
-  void Start(Context& /*ctx*/) override { modes_.Reset(); }
-
   bool UpdateModes(Context& ctx) override {
-    if (!zero_crossing_) return false;
+    if (!zero_crossing()) return false;
     bool changed = false;
     for (size_t i = 0; i < modes_.size(); ++i) {
       double a = kit::Element(ctx.input(0), i), b = kit::Element(ctx.input(1), i);
@@ -182,8 +169,8 @@ class RelationalOperator : public Block {
   void CalcOutputs(Context& ctx) override {
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i)
-      y[i] = zero_crossing_ ? modes_[i]
-                            : Holds(kit::Element(ctx.input(0), i), kit::Element(ctx.input(1), i));
+      y[i] = zero_crossing() ? modes_[i]
+                             : Holds(kit::Element(ctx.input(0), i), kit::Element(ctx.input(1), i));
   }
 
  private:
@@ -205,9 +192,16 @@ class RelationalOperator : public Block {
     return 0;
   }
 
-  const Op op_;
-  bool zero_crossing_ = false;
-  kit::ElementModes modes_;  // per element: the result, 1 or 0
+  // == and != have no crossing to locate.
+  RelationalOperator(const BlockParams& p, Op op)
+      : ModalBlock(p.Bool("zero_crossing") && op != Op::kEqual && op != Op::kNotEqual, 1, 0),
+        op_(op) {
+    DeclareInput("in1");
+    DeclareInput("in2");
+    DeclareOutput("out");
+  }
+
+  const Op op_;  // modes_: per element, the result, 1 or 0
 };
 
 BlockTypeInfo RelationalOperatorInfo() {

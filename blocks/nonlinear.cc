@@ -20,10 +20,10 @@ namespace {
 // frozen while the solver integrates, so the solver never steps across a kink unseen. Exactly
 // on an edge both adjacent regions give the same output; the mode is kept there (at a located
 // crossing, the crossing's direction chose it).
-class DeadZone : public Block {
+class DeadZone : public kit::ModalBlock {
  public:
   explicit DeadZone(const BlockParams& p)
-      : zero_crossing_(p.Bool("zero_crossing")),
+      : ModalBlock(p.Bool("zero_crossing"), 2, 0),
         start_(kit::Finite(p, "start")),
         end_(kit::Finite(p, "end")) {
     if (start_ > end_)
@@ -33,16 +33,8 @@ class DeadZone : public Block {
     DeclareOutput("out");
   }
 
-  void Setup() override {
-    int w = kit::ResolvedWidth(*this);
-    modes_.Resize(w, 0);
-    if (zero_crossing_) DeclareZeroCrossings(2 * w);
-  }
-
-  void Start(Context& /*ctx*/) override { modes_.Reset(); }
-
   bool UpdateModes(Context& ctx) override {
-    if (!zero_crossing_) return false;
+    if (!zero_crossing()) return false;
     std::span<const double> u = ctx.input(0);
     bool changed = false;
     for (size_t i = 0; i < modes_.size(); ++i) {
@@ -76,7 +68,7 @@ class DeadZone : public Block {
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i) {
       const double x = kit::Element(u, i);
-      const int m = zero_crossing_ ? modes_[i] : Region(x, 0);
+      const int m = zero_crossing() ? modes_[i] : Region(x, 0);
       y[i] = m > 0 ? x - end_ : (m < 0 ? x - start_ : 0.0);
     }
   }
@@ -84,9 +76,7 @@ class DeadZone : public Block {
  private:
   int Region(double x, int preferred) const { return kit::BandRegion(x, start_, end_, preferred); }
 
-  const bool zero_crossing_;
   const double start_, end_;
-  kit::ElementModes modes_;
 };
 
 BlockTypeInfo DeadZoneInfo() {
@@ -122,24 +112,16 @@ WIRESIM_REGISTER_BLOCK(DeadZoneInfo);
 // integrates, the level changes at the located crossing of a boundary. An input exactly on a
 // boundary gives the level away from zero, except at the instant of a located crossing there,
 // where the crossing's direction chose it.
-class Quantizer : public Block {
+class Quantizer : public kit::ModalBlock {
  public:
   explicit Quantizer(const BlockParams& p)
-      : zero_crossing_(p.Bool("zero_crossing")), interval_(kit::Positive(p, "interval")) {
+      : ModalBlock(p.Bool("zero_crossing"), 2, 0), interval_(kit::Positive(p, "interval")) {
     DeclareInput("in");
     DeclareOutput("out");
   }
 
-  void Setup() override {
-    int w = kit::ResolvedWidth(*this);
-    modes_.Resize(w, 0);
-    if (zero_crossing_) DeclareZeroCrossings(2 * w);
-  }
-
-  void Start(Context& /*ctx*/) override { modes_.Reset(); }
-
   bool UpdateModes(Context& ctx) override {
-    if (!zero_crossing_) return false;
+    if (!zero_crossing()) return false;
     std::span<const double> u = ctx.input(0);
     bool changed = false;
     for (size_t i = 0; i < modes_.size(); ++i) {
@@ -177,7 +159,7 @@ class Quantizer : public Block {
     std::span<const double> u = ctx.input(0);
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i)
-      y[i] = interval_ * (zero_crossing_ ? modes_[i] : Level(kit::Element(u, i)));
+      y[i] = interval_ * (zero_crossing() ? modes_[i] : Level(kit::Element(u, i)));
   }
 
  private:
@@ -195,9 +177,7 @@ class Quantizer : public Block {
     return k;
   }
 
-  const bool zero_crossing_;
-  const double interval_;
-  kit::ElementModes modes_;  // per element: the level k
+  const double interval_;  // modes_: per element, the level k
 };
 
 BlockTypeInfo QuantizerInfo() {

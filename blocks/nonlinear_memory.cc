@@ -23,10 +23,10 @@ namespace {
 // while the solver integrates, so the right-hand side is smooth in every step and the solver
 // locates where a limit engages or lets go. Without zero_crossing the min/max is evaluated
 // directly (a right-hand side with kinks, which the solver steps over).
-class RateLimiter : public Block {
+class RateLimiter : public kit::ModalBlock {
  public:
   explicit RateLimiter(const BlockParams& p)
-      : zero_crossing_(p.Bool("zero_crossing")),
+      : ModalBlock(p.Bool("zero_crossing"), 2, 0),
         rising_(p.Scalar("rising")),
         falling_(p.Scalar("falling")),
         tau_(kit::Positive(p, "time_constant")),
@@ -43,16 +43,15 @@ class RateLimiter : public Block {
   void PropagateWidths(WidthContext& ctx) override { kit::PropagateElementwiseElseScalar(ctx); }
 
   void Setup() override {
+    ModalBlock::Setup();
     width_ = kit::ResolvedWidth(*this);
     DeclareContinuousStates(width_);
-    modes_.Resize(width_, 0);
-    if (zero_crossing_) DeclareZeroCrossings(2 * width_);
   }
 
   void Start(Context& ctx) override {
     std::span<double> y = ctx.mutable_state();
+    ModalBlock::Start(ctx);
     for (int i = 0; i < width_; ++i) y[i] = initial_.at(static_cast<size_t>(i));
-    modes_.Reset();
   }
 
   void CalcOutputs(Context& ctx) override {
@@ -64,13 +63,13 @@ class RateLimiter : public Block {
     std::span<double> ydot = ctx.derivatives();
     for (int i = 0; i < width_; ++i) {
       const double s = Slope(ctx, i);
-      const int m = zero_crossing_ ? modes_[static_cast<size_t>(i)] : Region(s, 0);
+      const int m = zero_crossing() ? modes_[static_cast<size_t>(i)] : Region(s, 0);
       ydot[i] = m > 0 ? rising_ : (m < 0 ? falling_ : s);
     }
   }
 
   bool UpdateModes(Context& ctx) override {
-    if (!zero_crossing_) return false;
+    if (!zero_crossing()) return false;
     bool changed = false;
     for (int i = 0; i < width_; ++i) {
       const size_t k = static_cast<size_t>(i);
@@ -107,11 +106,9 @@ class RateLimiter : public Block {
     return kit::BandRegion(s, falling_, rising_, preferred);
   }
 
-  const bool zero_crossing_;
   const double rising_, falling_, tau_;
   const kit::Broadcast initial_;
   int width_ = 0;
-  kit::ElementModes modes_;
 };
 
 BlockTypeInfo RateLimiterInfo() {

@@ -20,14 +20,14 @@ namespace {
 // mode is frozen while the solver integrates and changes at the located crossing; where in2
 // sits exactly on the threshold at a crossing, the direction decides, and an in2 that stays
 // there is decided by the criterion at equality (as Simulink's Switch).
-class Switch : public Block {
+class Switch : public kit::ModalBlock {
  public:
   enum class Criterion { kGreaterEqual, kGreater, kNonZero };
 
   explicit Switch(const BlockParams& p)
-      : criterion_(static_cast<Criterion>(kit::Choice(p, "criteria", Criteria()))),
-        threshold_(kit::Finite(p, "threshold")),
-        zero_crossing_(p.Bool("zero_crossing")) {
+      : ModalBlock(p.Bool("zero_crossing"), 1, 1),
+        criterion_(static_cast<Criterion>(kit::Choice(p, "criteria", Criteria()))),
+        threshold_(kit::Finite(p, "threshold")) {
     DeclareInput("in1");
     DeclareInput("in2");
     DeclareInput("in3");
@@ -39,17 +39,9 @@ class Switch : public Block {
     return c;
   }
 
-  // The output's width is that of in1 and in3; a control of width 1 switches every element.
-  void Setup() override {
-    int w = kit::ResolvedWidth(*this);
-    modes_.Resize(w, 1);
-    if (zero_crossing_) DeclareZeroCrossings(w);
-  }
-
-  void Start(Context& /*ctx*/) override { modes_.Reset(); }
-
+  // One mode per output element; a control of width 1 switches every element.
   bool UpdateModes(Context& ctx) override {
-    if (!zero_crossing_) return false;
+    if (!zero_crossing()) return false;
     bool changed = false;
     for (size_t i = 0; i < modes_.size(); ++i) {
       double g = Distance(kit::Element(ctx.input(1), i));
@@ -75,7 +67,7 @@ class Switch : public Block {
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i) {
       bool first =
-          zero_crossing_ ? modes_[i] != 0 : Passes(Distance(kit::Element(ctx.input(1), i)));
+          zero_crossing() ? modes_[i] != 0 : Passes(Distance(kit::Element(ctx.input(1), i)));
       y[i] = kit::Element(ctx.input(first ? 0 : 2), i);
     }
   }
@@ -99,8 +91,7 @@ class Switch : public Block {
 
   const Criterion criterion_;
   const double threshold_;
-  const bool zero_crossing_;
-  kit::ElementModes modes_;  // per element: 1 passes in1, 0 passes in3
+  // modes_: per element, 1 passes in1, 0 passes in3
 };
 
 BlockTypeInfo SwitchInfo() {

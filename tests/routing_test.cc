@@ -96,6 +96,34 @@ TEST(SwitchTest, SwitchingInstantsOfASine) {
   }
 }
 
+TEST(SwitchTest, AControlStartingOnTheThresholdTakesTheSideItLeavesTowards) {
+  // in2 = sin t starts exactly on the threshold 0. "u2 > threshold" gives in3 (-1) at t = 0
+  // only: the start counts as a crossing in the direction sin t leaves, so the first step
+  // already passes in1 and the integral is the triangle wave, the integral of sgn(sin t),
+  // exactly but for the located switches (1e-9 s each, of height 2).
+  RunResult r = RunYaml(Diagram(R"(  sine: {type: Sine}
+  a: {type: Constant, value: 1}
+  b: {type: Constant, value: -1}
+  sw: {type: Switch, criteria: "u2 > threshold"}
+  int: {type: Integrator}
+  scope: {type: Scope, inputs: [y, F]}
+)",
+                                R"(  - a -> sw.in1
+  - sine -> sw.in2
+  - b -> sw.in3
+  - sw -> int, scope.y
+  - int -> scope.F
+)"));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  const auto& s = Scope(r);
+  EXPECT_EQ(s.rows.at(0)[1], -1);  // the threshold's value, at the start instant only
+  EXPECT_EQ(s.rows.at(1)[1], 1);
+  std::vector<double> switches = {kPi, 2 * kPi, 3 * kPi};
+  auto level = [](double m) { return std::sin(m) > 0 ? 1.0 : -1.0; };
+  for (const auto& row : s.rows)
+    EXPECT_NEAR(row[2], PiecewiseIntegral(level, switches, row[0]), 6e-9) << "t=" << row[0];
+}
+
 TEST(SwitchTest, BadCriteriaIsALocatedError) {
   std::string err = BlockHarness::BuildError("Switch", "criteria: \"u2 >= 0\"");
   EXPECT_TRUE(Contains(err, "test.yaml:3:")) << err;
