@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "blocks/kit.h"
 #include "engine/block.h"
 #include "engine/block_registry.h"
 #include "engine/expression.h"
@@ -25,42 +26,14 @@
 namespace wiresim {
 namespace {
 
-// Element i of an input that is either full width or a broadcast scalar.
-inline double Element(std::span<const double> u, size_t i) { return u.size() == 1 ? u[0] : u[i]; }
-
-// The width every elementwise block of this file needs in Setup(): its output's, fixed by then.
-int FixedOutputWidth(const Block& block) {
-  int w = block.outputs().at(0).width;
-  if (w == kInheritedWidth)
-    throw std::logic_error("internal error: output width still inherited in Setup()");
-  return w;
-}
-
-std::vector<std::string> NumberedNames(const std::string& prefix, int n) {
-  std::vector<std::string> names;
-  for (int i = 1; i <= n; ++i) names.push_back(prefix + std::to_string(i));
-  return names;
-}
+using kit::Element;
+using kit::NumberedNames;
+using kit::PropagateParamWidth;
 
 // A count of ports. Bounded like Scope's inputs: `inputs: 1e9` made a billion port names and
 // aborted on bad_alloc after 10 GB.
 int PositiveCount(const BlockParams& params, const std::string& name) {
-  int n = params.Integer(name);
-  if (n < 1 || n > 10000)
-    throw ParamError(name, "must be a whole number from 1 to 10000, got " + std::to_string(n));
-  return n;
-}
-
-// Widths for a block whose parameter has `n` elements (n > 1): the output has width n, and the
-// only input width n, or 1 (broadcast).
-void PropagateParamWidth(WidthContext& ctx, int n, const std::string& what) {
-  int in = ctx.input_width(0);
-  if (in != kInheritedWidth && in != 1 && in != n)
-    throw WidthError("input has width " + std::to_string(in) + " but " + what + " has " +
-                     std::to_string(n) + " elements (the input must have width " +
-                     std::to_string(n) + " or 1)");
-  ctx.SetOutputWidth(0, n);
-  if (in == kInheritedWidth && ctx.stage() != WidthContext::Stage::kStrict) ctx.SetInputWidth(0, n);
+  return kit::Count(params, name, 1, 10000);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -123,15 +96,24 @@ class Gain : public Block {
 };
 
 BlockTypeInfo GainInfo() {
-  return {"Gain",
-          "Math and routing",
-          "Multiplies its input by `gain`. A scalar or a vector gain multiplies elementwise (a "
-          "vector of n gives an output of width n); a matrix K gives K*u, whose width is the "
-          "number of rows of K, and the input must have as many elements as K has columns.",
-          {{"gain", ParamKind::kNumeric, "", true, "", "scalar, vector or matrix"}},
-          {{"in", "inherited (cols of a matrix gain)", "yes", "u"}},
-          {{"out", "inherited (rows of a matrix gain)", "", "gain*u, or K*u"}},
-          [](const BlockParams& p) { return std::make_unique<Gain>(p); }};
+  return kit::Describe<Gain>(
+      {.name = "Gain",
+       .family = "Math and routing",
+       .description =
+           "Multiplies its input by `gain`. A scalar or a vector gain multiplies elementwise (a "
+           "vector of n gives an output of width n); a matrix K gives K*u, whose width is the "
+           "number of rows of K, and the input must have as many elements as K has columns.",
+       .params = {{.name = "gain",
+                   .kind = ParamKind::kNumeric,
+                   .required = true,
+                   .description = "scalar, vector or matrix"}},
+       .inputs = {{.name = "in",
+                   .width = "inherited (cols of a matrix gain)",
+                   .feedthrough = "yes",
+                   .description = "u"}},
+       .outputs = {{.name = "out",
+                    .width = "inherited (rows of a matrix gain)",
+                    .description = "gain*u, or K*u"}}});
 }
 WIRESIM_REGISTER_BLOCK(GainInfo);
 
@@ -183,15 +165,24 @@ class Sum : public Block {
 };
 
 BlockTypeInfo SumInfo() {
-  return {"Sum",
-          "Math and routing",
-          "The signed sum of its inputs, elementwise: `signs` has one character per input, '+' "
-          "or '-', and the inputs are in1..inN in that order. Width-1 inputs apply to every "
-          "element.",
-          {{"signs", ParamKind::kText, "\"++\"", false, "", "one '+' or '-' per input"}},
-          {{"in1..inN", "inherited", "yes", "the terms, N = length of signs"}},
-          {{"out", "common width of the inputs", "", "the signed sum"}},
-          [](const BlockParams& p) { return std::make_unique<Sum>(p); }};
+  return kit::Describe<Sum>(
+      {.name = "Sum",
+       .family = "Math and routing",
+       .description =
+           "The signed sum of its inputs, elementwise: `signs` has one character per input, '+' "
+           "or '-', and the inputs are in1..inN in that order. Width-1 inputs apply to every "
+           "element.",
+       .params = {{.name = "signs",
+                   .kind = ParamKind::kText,
+                   .default_value = "\"++\"",
+                   .description = "one '+' or '-' per input"}},
+       .inputs = {{.name = "in1..inN",
+                   .width = "inherited",
+                   .feedthrough = "yes",
+                   .description = "the terms, N = length of signs"}},
+       .outputs = {{.name = "out",
+                    .width = "common width of the inputs",
+                    .description = "the signed sum"}}});
 }
 WIRESIM_REGISTER_BLOCK(SumInfo);
 
@@ -221,15 +212,23 @@ class Product : public Block {
 };
 
 BlockTypeInfo ProductInfo() {
-  return {"Product",
-          "Math and routing",
-          "The product of its inputs, elementwise: `ops` has one character per input, '*' to "
-          "multiply by it or '/' to divide by it, starting from 1 (so \"/\" gives 1/u). Width-1 "
-          "inputs apply to every element. Division by zero follows IEEE arithmetic.",
-          {{"ops", ParamKind::kText, "\"**\"", false, "", "one '*' or '/' per input"}},
-          {{"in1..inN", "inherited", "yes", "the factors, N = length of ops"}},
-          {{"out", "common width of the inputs", "", "the product"}},
-          [](const BlockParams& p) { return std::make_unique<Product>(p); }};
+  return kit::Describe<Product>(
+      {.name = "Product",
+       .family = "Math and routing",
+       .description =
+           "The product of its inputs, elementwise: `ops` has one character per input, '*' to "
+           "multiply by it or '/' to divide by it, starting from 1 (so \"/\" gives 1/u). Width-1 "
+           "inputs apply to every element. Division by zero follows IEEE arithmetic.",
+       .params = {{.name = "ops",
+                   .kind = ParamKind::kText,
+                   .default_value = "\"**\"",
+                   .description = "one '*' or '/' per input"}},
+       .inputs = {{.name = "in1..inN",
+                   .width = "inherited",
+                   .feedthrough = "yes",
+                   .description = "the factors, N = length of ops"}},
+       .outputs = {
+           {.name = "out", .width = "common width of the inputs", .description = "the product"}}});
 }
 WIRESIM_REGISTER_BLOCK(ProductInfo);
 
@@ -277,58 +276,57 @@ class Fcn : public Block {
 };
 
 BlockTypeInfo FcnInfo() {
-  return {"Fcn",
-          "Math and routing",
-          "Evaluates the scalar expression `expr` over its inputs u1..uN (with one input, `u` "
-          "also names it), the time `t` and the names of the diagram's workspace, with the "
-          "functions of diagram-format.md.",
-          {{"expr", ParamKind::kText, "", true, "", "the expression, e.g. \"u1*sin(t) + k*u2\""},
-           {"inputs", ParamKind::kInteger, "1", false, "", "number of inputs N"}},
-          {{"in1..inN", "1", "yes", "u1..uN"}},
-          {{"out", "1", "", "the value of expr"}},
-          [](const BlockParams& p) { return std::make_unique<Fcn>(p); }};
+  return kit::Describe<Fcn>(
+      {.name = "Fcn",
+       .family = "Math and routing",
+       .description =
+           "Evaluates the scalar expression `expr` over its inputs u1..uN (with one input, `u` "
+           "also names it), the time `t` and the names of the diagram's workspace, with the "
+           "functions of diagram-format.md.",
+       .params = {{.name = "expr",
+                   .kind = ParamKind::kText,
+                   .required = true,
+                   .description = "the expression, e.g. \"u1*sin(t) + k*u2\""},
+                  {.name = "inputs",
+                   .kind = ParamKind::kInteger,
+                   .default_value = "1",
+                   .description = "number of inputs N"}},
+       .inputs =
+           {{.name = "in1..inN", .width = "1", .feedthrough = "yes", .description = "u1..uN"}},
+       .outputs = {{.name = "out", .width = "1", .description = "the value of expr"}}});
 }
 WIRESIM_REGISTER_BLOCK(FcnInfo);
 
 // ---------------------------------------------------------------------------------------------
 
-// Sign of x with a zero where x is exactly 0.
-inline int SignOf(double x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
-
-// Abs: |u|, elementwise.
+// Abs and Sign: |u| and sgn(u), elementwise.
 //
-//   in --> [Abs] --> out   (inherited width)
+//   in --> [Abs] --> out     in --> [Sign] --> out   (inherited width)
 //
-// ZC: one function per element, g = u. The mode is the sign used (+1 or -1; out = mode*u); an
-// input exactly at zero keeps the mode it had, which gives the same output there.
-class Abs : public Block {
+// ZC: one function per element, g = u, and one mode, the input's sign (kit::SignModes): frozen
+// while the solver integrates, the input's sign at every major step, the crossing's direction
+// at a located crossing where the input is exactly 0 (and at the start, where the engine hands
+// an input exactly at 0 such a crossing in the direction it leaves). Sign outputs the mode
+// (0 while the input stays at 0); Abs outputs mode*u, and keeps its mode at u = 0, where
+// either sign gives 0.
+class SignOfInput : public Block {
  public:
-  explicit Abs(const BlockParams& params) : zero_crossing_(params.Bool("zero_crossing")) {
+  SignOfInput(const BlockParams& params, bool abs)
+      : abs_(abs), zero_crossing_(params.Bool("zero_crossing")), modes_(abs) {
     DeclareInput("in");
     DeclareOutput("out");
   }
 
   void Setup() override {
     if (!zero_crossing_) return;
-    int w = FixedOutputWidth(*this);
-    mode_.assign(static_cast<size_t>(w), 1);
+    int w = kit::ResolvedWidth(*this);
+    modes_.Resize(w);
     DeclareZeroCrossings(w);
   }
 
-  void Start(Context& /*ctx*/) override { std::fill(mode_.begin(), mode_.end(), 1); }
+  void Start(Context& /*ctx*/) override { modes_.Reset(); }
 
-  bool UpdateModes(Context& ctx) override {
-    std::span<const double> u = ctx.input(0);
-    bool changed = false;
-    for (size_t i = 0; i < mode_.size(); ++i) {
-      int m = SignOf(u[i]);
-      if (m != 0 && m != mode_[i]) {
-        mode_[i] = m;
-        changed = true;
-      }
-    }
-    return changed;
-  }
+  bool UpdateModes(Context& ctx) override { return modes_.Follow(ctx.input(0), ctx.time()); }
 
   void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
     std::span<const double> u = ctx.input(0);
@@ -336,126 +334,64 @@ class Abs : public Block {
   }
 
   void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
-    std::span<const double> u = ctx.input(0);
-    for (size_t i = 0; i < mode_.size(); ++i) {
-      if (directions[i] == 0) continue;
-      int m = SignOf(u[i]);
-      mode_[i] = m != 0 ? m : directions[i];
-    }
+    modes_.Cross(ctx.input(0), directions, ctx.time());
   }
 
   void CalcOutputs(Context& ctx) override {
     std::span<const double> u = ctx.input(0);
     std::span<double> y = ctx.output(0);
-    if (zero_crossing_) {
-      for (size_t i = 0; i < y.size(); ++i) y[i] = mode_[i] * u[i];
-    } else {
-      for (size_t i = 0; i < y.size(); ++i) y[i] = std::abs(u[i]);
+    for (size_t i = 0; i < y.size(); ++i) {
+      const int m = zero_crossing_ ? modes_[i] : kit::SignOf(u[i]);
+      if (!abs_) {
+        y[i] = m;
+      } else {
+        y[i] = zero_crossing_ ? m * u[i] : std::abs(u[i]);
+      }
     }
   }
 
  private:
+  const bool abs_;
   const bool zero_crossing_;
-  std::vector<int> mode_;  // per element: +1 or -1
+  kit::SignModes modes_;  // per element, with zero_crossing
+};
+
+class Abs : public SignOfInput {
+ public:
+  explicit Abs(const BlockParams& params) : SignOfInput(params, /*abs=*/true) {}
+};
+
+class Sign : public SignOfInput {
+ public:
+  explicit Sign(const BlockParams& params) : SignOfInput(params, /*abs=*/false) {}
 };
 
 BlockTypeInfo AbsInfo() {
-  return {"Abs",
-          "Math and routing",
-          "The absolute value of its input, elementwise. ZC at u = 0: while the solver "
-          "integrates, each element keeps the sign it had at the last major step, and the sign "
-          "changes at the located crossing.",
-          {ZeroCrossingParam()},
-          {{"in", "inherited", "yes", "u"}},
-          {{"out", "width of in", "", "|u|"}},
-          [](const BlockParams& p) { return std::make_unique<Abs>(p); }};
+  return kit::Describe<Abs>(
+      {.name = "Abs",
+       .family = "Math and routing",
+       .description =
+           "The absolute value of its input, elementwise. ZC at u = 0: while the solver "
+           "integrates, each element keeps the sign it had at the last major step, and the sign "
+           "changes at the located crossing.",
+       .params = {ZeroCrossingParam()},
+       .inputs = {{.name = "in", .width = "inherited", .feedthrough = "yes", .description = "u"}},
+       .outputs = {{.name = "out", .width = "width of in", .description = "|u|"}}});
 }
 WIRESIM_REGISTER_BLOCK(AbsInfo);
 
-// Sign: -1, 0 or 1, elementwise.
-//
-//   in --> [Sign] --> out   (inherited width)
-//
-// ZC: one function per element, g = u; the output is the mode. At a major step the mode is
-// the input's sign (0 for an input exactly at zero), except right after a located crossing,
-// where an input exactly at zero keeps the mode the crossing's direction gave it. At the start
-// the engine hands an input exactly at zero such a crossing, in the direction it leaves.
-class Sign : public Block {
- public:
-  explicit Sign(const BlockParams& params) : zero_crossing_(params.Bool("zero_crossing")) {
-    DeclareInput("in");
-    DeclareOutput("out");
-  }
-
-  void Setup() override {
-    if (!zero_crossing_) return;
-    int w = FixedOutputWidth(*this);
-    mode_.assign(static_cast<size_t>(w), 0);
-    crossed_at_.assign(static_cast<size_t>(w), std::nan(""));
-    DeclareZeroCrossings(w);
-  }
-
-  void Start(Context& /*ctx*/) override {
-    std::fill(mode_.begin(), mode_.end(), 0);
-    std::fill(crossed_at_.begin(), crossed_at_.end(), std::nan(""));
-  }
-
-  bool UpdateModes(Context& ctx) override {
-    std::span<const double> u = ctx.input(0);
-    bool changed = false;
-    for (size_t i = 0; i < mode_.size(); ++i) {
-      int m = SignOf(u[i]);
-      if (m == 0 && crossed_at_[i] == ctx.time()) continue;
-      if (m != mode_[i]) {
-        mode_[i] = m;
-        changed = true;
-      }
-    }
-    return changed;
-  }
-
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
-    std::span<const double> u = ctx.input(0);
-    for (size_t i = 0; i < g.size(); ++i) g[i] = u[i];
-  }
-
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
-    std::span<const double> u = ctx.input(0);
-    for (size_t i = 0; i < mode_.size(); ++i) {
-      if (directions[i] == 0) continue;
-      int m = SignOf(u[i]);
-      mode_[i] = m != 0 ? m : directions[i];
-      crossed_at_[i] = ctx.time();
-    }
-  }
-
-  void CalcOutputs(Context& ctx) override {
-    std::span<const double> u = ctx.input(0);
-    std::span<double> y = ctx.output(0);
-    if (zero_crossing_) {
-      for (size_t i = 0; i < y.size(); ++i) y[i] = mode_[i];
-    } else {
-      for (size_t i = 0; i < y.size(); ++i) y[i] = SignOf(u[i]);
-    }
-  }
-
- private:
-  const bool zero_crossing_;
-  std::vector<int> mode_;           // per element: -1, 0 or 1
-  std::vector<double> crossed_at_;  // per element: time of the last located crossing
-};
-
 BlockTypeInfo SignInfo() {
-  return {"Sign",
-          "Math and routing",
-          "-1, 0 or 1 as its input is negative, zero or positive, elementwise. ZC at u = 0: "
-          "while the solver integrates the output is frozen at its value of the last major "
-          "step, and it changes at the located crossing. An input that starts at exactly zero "
-          "gives 0 at the start instant only, then the sign of the side it leaves towards.",
-          {ZeroCrossingParam()},
-          {{"in", "inherited", "yes", "u"}},
-          {{"out", "width of in", "", "sgn(u)"}},
-          [](const BlockParams& p) { return std::make_unique<Sign>(p); }};
+  return kit::Describe<Sign>(
+      {.name = "Sign",
+       .family = "Math and routing",
+       .description =
+           "-1, 0 or 1 as its input is negative, zero or positive, elementwise. ZC at u = 0: "
+           "while the solver integrates the output is frozen at its value of the last major "
+           "step, and it changes at the located crossing. An input that starts at exactly zero "
+           "gives 0 at the start instant only, then the sign of the side it leaves towards.",
+       .params = {ZeroCrossingParam()},
+       .inputs = {{.name = "in", .width = "inherited", .feedthrough = "yes", .description = "u"}},
+       .outputs = {{.name = "out", .width = "width of in", .description = "sgn(u)"}}});
 }
 WIRESIM_REGISTER_BLOCK(SignInfo);
 
@@ -494,7 +430,7 @@ class Saturation : public Block {
 
   void Setup() override {
     if (!zero_crossing_) return;
-    int w = FixedOutputWidth(*this);
+    int w = kit::ResolvedWidth(*this);
     mode_.assign(static_cast<size_t>(w), 0);
     DeclareZeroCrossings(2 * w);
   }
@@ -546,12 +482,9 @@ class Saturation : public Block {
   }
 
  private:
+  // A scalar or a vector; .inf and -.inf allowed, NaN not.
   static Eigen::VectorXd Limit(const BlockParams& params, const std::string& name) {
-    Eigen::VectorXd v = params.Vector(name);
-    if (v.size() == 0) throw ParamError(name, "must not be empty");
-    for (double x : v)
-      if (std::isnan(x)) throw ParamError(name, "must be a number or .inf / -.inf, got NaN");
-    return v;
+    return kit::ScalarOrVector(params, name, /*finite=*/false).values;
   }
   double Upper(size_t i) const {
     return upper_.size() == 1 ? upper_[0] : upper_[static_cast<Eigen::Index>(i)];
@@ -564,13 +497,7 @@ class Saturation : public Block {
   // Exactly at a limit both adjacent modes (saturated there, or linear) give the same output:
   // `preferred` is taken if it is one of them, else the saturated one.
   int Classify(double x, size_t i, int preferred) const {
-    double upper = Upper(i), lower = Lower(i);
-    if (x > upper) return 1;
-    if (x < lower) return -1;
-    if (x > lower && x < upper) return 0;
-    if (x == upper && x == lower) return preferred;  // a zero-width band: every mode gives x
-    int saturated = x == upper ? 1 : -1;
-    return preferred == saturated || preferred == 0 ? preferred : saturated;
+    return kit::BandRegion(x, Lower(i), Upper(i), preferred);
   }
 
   const bool zero_crossing_;
@@ -580,18 +507,28 @@ class Saturation : public Block {
 };
 
 BlockTypeInfo SaturationInfo() {
-  return {"Saturation",
-          "Math and routing",
-          "Clamps its input to [lower, upper], elementwise. The limits are scalars, or vectors "
-          "of the signal's width. ZC at both limits: while the solver integrates each element "
-          "stays in the region (below, between, above) of the last major step, and changes at "
-          "the located crossing.",
-          {{"upper", ParamKind::kVector, "0.5", false, "", "upper limit (may be .inf)", true},
-           {"lower", ParamKind::kVector, "-0.5", false, "", "lower limit (may be -.inf)", true},
-           ZeroCrossingParam()},
-          {{"in", "inherited", "yes", "u"}},
-          {{"out", "width of in", "", "min(max(u, lower), upper)"}},
-          [](const BlockParams& p) { return std::make_unique<Saturation>(p); }};
+  return kit::Describe<Saturation>(
+      {.name = "Saturation",
+       .family = "Math and routing",
+       .description =
+           "Clamps its input to [lower, upper], elementwise. The limits are scalars, or vectors "
+           "of the signal's width. ZC at both limits: while the solver integrates each element "
+           "stays in the region (below, between, above) of the last major step, and changes at "
+           "the located crossing.",
+       .params = {{.name = "upper",
+                   .kind = ParamKind::kVector,
+                   .default_value = "0.5",
+                   .description = "upper limit (may be .inf)",
+                   .allow_non_finite = true},
+                  {.name = "lower",
+                   .kind = ParamKind::kVector,
+                   .default_value = "-0.5",
+                   .description = "lower limit (may be -.inf)",
+                   .allow_non_finite = true},
+                  ZeroCrossingParam()},
+       .inputs = {{.name = "in", .width = "inherited", .feedthrough = "yes", .description = "u"}},
+       .outputs = {
+           {.name = "out", .width = "width of in", .description = "min(max(u, lower), upper)"}}});
 }
 WIRESIM_REGISTER_BLOCK(SaturationInfo);
 
@@ -649,14 +586,23 @@ class Mux : public Block {
 };
 
 BlockTypeInfo MuxInfo() {
-  return {"Mux",
-          "Math and routing",
-          "Concatenates its inputs in1..inN, in that order, into one signal whose width is the "
-          "sum of theirs.",
-          {{"inputs", ParamKind::kInteger, "2", false, "", "number of inputs N"}},
-          {{"in1..inN", "inherited", "yes", "the parts"}},
-          {{"out", "sum of the input widths", "", "in1, then in2, ..."}},
-          [](const BlockParams& p) { return std::make_unique<Mux>(p); }};
+  return kit::Describe<Mux>(
+      {.name = "Mux",
+       .family = "Math and routing",
+       .description =
+           "Concatenates its inputs in1..inN, in that order, into one signal whose width is the "
+           "sum of theirs.",
+       .params = {{.name = "inputs",
+                   .kind = ParamKind::kInteger,
+                   .default_value = "2",
+                   .description = "number of inputs N"}},
+       .inputs = {{.name = "in1..inN",
+                   .width = "inherited",
+                   .feedthrough = "yes",
+                   .description = "the parts"}},
+       .outputs = {{.name = "out",
+                    .width = "sum of the input widths",
+                    .description = "in1, then in2, ..."}}});
 }
 WIRESIM_REGISTER_BLOCK(MuxInfo);
 
@@ -703,14 +649,23 @@ class Demux : public Block {
 };
 
 BlockTypeInfo DemuxInfo() {
-  return {"Demux",
-          "Math and routing",
-          "Splits its input into `outputs` equal parts out1..outN, in order; the input's width "
-          "must be a multiple of N.",
-          {{"outputs", ParamKind::kInteger, "2", false, "", "number of outputs N"}},
-          {{"in", "inherited (a multiple of N)", "yes", "the signal to split"}},
-          {{"out1..outN", "in width / N", "", "consecutive parts of in"}},
-          [](const BlockParams& p) { return std::make_unique<Demux>(p); }};
+  return kit::Describe<Demux>(
+      {.name = "Demux",
+       .family = "Math and routing",
+       .description =
+           "Splits its input into `outputs` equal parts out1..outN, in order; the input's width "
+           "must be a multiple of N.",
+       .params = {{.name = "outputs",
+                   .kind = ParamKind::kInteger,
+                   .default_value = "2",
+                   .description = "number of outputs N"}},
+       .inputs = {{.name = "in",
+                   .width = "inherited (a multiple of N)",
+                   .feedthrough = "yes",
+                   .description = "the signal to split"}},
+       .outputs = {{.name = "out1..outN",
+                    .width = "in width / N",
+                    .description = "consecutive parts of in"}}});
 }
 WIRESIM_REGISTER_BLOCK(DemuxInfo);
 
