@@ -22,6 +22,7 @@
 
 #include <Eigen/Dense>
 
+#include "blocks/kit.h"
 #include "engine/block.h"
 #include "engine/block_registry.h"
 #include "engine/params.h"
@@ -132,25 +133,33 @@ class TransferFcn : public LinearSystemBlock {
 };
 
 BlockTypeInfo TransferFcnInfo() {
-  BlockTypeInfo info;
-  info.name = "TransferFcn";
-  info.family = "Continuous";
-  info.description =
-      "A single-input single-output transfer function num(s)/den(s), coefficients in descending "
-      "powers of s. It must be proper (deg num <= deg den; leading zeros of num do not count). "
-      "It is realised in controllable canonical form (balanced by powers of two) with deg den "
-      "states starting at zero; the input is direct feedthrough only when deg num = deg den, "
-      "and a transfer function of degree 0 is a pure gain without states.";
-  info.params = {
-      {"num", ParamKind::kVector, "", true, "", "numerator coefficients, descending powers of s",
-       false},
-      {"den", ParamKind::kVector, "", true, "",
-       "denominator coefficients, descending powers of s; the first must not be zero", false},
-  };
-  info.inputs = {{"in", "1", "when deg num = deg den", "u"}};
-  info.outputs = {{"out", "1", "", "y, with Y(s) = num(s)/den(s) U(s)"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<TransferFcn>(p); };
-  return info;
+  return kit::Describe<TransferFcn>(
+      {.name = "TransferFcn",
+       .family = "Continuous",
+       .description =
+           "A single-input single-output transfer function num(s)/den(s), coefficients in "
+           "descending "
+           "powers of s. It must be proper (deg num <= deg den; leading zeros of num do not "
+           "count). "
+           "It is realised in controllable canonical form (balanced by powers of two) with deg den "
+           "states starting at zero; the input is direct feedthrough only when deg num = deg den, "
+           "and a transfer function of degree 0 is a pure gain without states.",
+       .params =
+           {{.name = "num",
+             .kind = ParamKind::kVector,
+             .required = true,
+             .description = "numerator coefficients, descending powers of s"},
+            {.name = "den",
+             .kind = ParamKind::kVector,
+             .required = true,
+             .description =
+                 "denominator coefficients, descending powers of s; the first must not be zero"}},
+       .inputs = {{.name = "in",
+                   .width = "1",
+                   .feedthrough = "when deg num = deg den",
+                   .description = "u"}},
+       .outputs = {
+           {.name = "out", .width = "1", .description = "y, with Y(s) = num(s)/den(s) U(s)"}}});
 }
 
 // ---- StateSpace ----
@@ -167,27 +176,42 @@ class StateSpace : public LinearSystemBlock {
 };
 
 BlockTypeInfo StateSpaceInfo() {
-  BlockTypeInfo info;
-  info.name = "StateSpace";
-  info.family = "Continuous";
-  info.description =
-      "A linear time-invariant system x' = Ax + Bu, y = Cx + Du with n states, m inputs and p "
-      "outputs: A is n x n, B n x m, C p x n, D p x m (a scalar is a 1x1 matrix, a flat list a "
-      "row, or a column where only that fits; D: 0 means zeros of the right shape). The input "
-      "is direct feedthrough when D has a nonzero entry. `initial` is x at the start (a scalar "
-      "applies to every state).";
-  info.params = {
-      {"A", ParamKind::kMatrix, "", true, "", "state matrix, n x n", false},
-      {"B", ParamKind::kMatrix, "", true, "", "input matrix, n x m", false},
-      {"C", ParamKind::kMatrix, "", true, "", "output matrix, p x n", false},
-      {"D", ParamKind::kMatrix, "", true, "", "feedthrough matrix, p x m", false},
-      {"initial", ParamKind::kNumeric, "0", false, "", "initial state x(0), n values or a scalar",
-       false},
-  };
-  info.inputs = {{"in", "m (columns of B)", "when D != 0", "u"}};
-  info.outputs = {{"out", "p (rows of C)", "", "y"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<StateSpace>(p); };
-  return info;
+  return kit::Describe<StateSpace>(
+      {.name = "StateSpace",
+       .family = "Continuous",
+       .description =
+           "A linear time-invariant system x' = Ax + Bu, y = Cx + Du with n states, m inputs and p "
+           "outputs: A is n x n, B n x m, C p x n, D p x m (a scalar is a 1x1 matrix, a flat list "
+           "a "
+           "row, or a column where only that fits; D: 0 means zeros of the right shape). The input "
+           "is direct feedthrough when D has a nonzero entry. `initial` is x at the start (a "
+           "scalar "
+           "applies to every state).",
+       .params = {{.name = "A",
+                   .kind = ParamKind::kMatrix,
+                   .required = true,
+                   .description = "state matrix, n x n"},
+                  {.name = "B",
+                   .kind = ParamKind::kMatrix,
+                   .required = true,
+                   .description = "input matrix, n x m"},
+                  {.name = "C",
+                   .kind = ParamKind::kMatrix,
+                   .required = true,
+                   .description = "output matrix, p x n"},
+                  {.name = "D",
+                   .kind = ParamKind::kMatrix,
+                   .required = true,
+                   .description = "feedthrough matrix, p x m"},
+                  {.name = "initial",
+                   .kind = ParamKind::kNumeric,
+                   .default_value = "0",
+                   .description = "initial state x(0), n values or a scalar"}},
+       .inputs = {{.name = "in",
+                   .width = "m (columns of B)",
+                   .feedthrough = "when D != 0",
+                   .description = "u"}},
+       .outputs = {{.name = "out", .width = "p (rows of C)", .description = "y"}}});
 }
 
 // ---- PadeDelay ----
@@ -250,23 +274,25 @@ class PadeDelay : public LinearSystemBlock {
 };
 
 BlockTypeInfo PadeDelayInfo() {
-  BlockTypeInfo info;
-  info.name = "PadeDelay";
-  info.family = "Continuous";
-  info.description =
-      "The Pade approximant of a delay, exp(-s*delay), of the given order, as a transfer "
-      "function: the coefficient of s^k is (2n-k)! n! / ((2n)! k! (n-k)!) (-delay)^k in the "
-      "numerator and the same with +delay in the denominator, so order 1 is "
-      "(1 - s*delay/2)/(1 + s*delay/2). It has `order` states starting at zero and is direct "
-      "feedthrough (its high-frequency gain is (-1)^order); delay 0 is a pass-through.";
-  info.params = {
-      {"delay", ParamKind::kScalar, "", true, "s", "the delay approximated, >= 0", false},
-      {"order", ParamKind::kInteger, "1", false, "", "order of the approximant, 1 to 10", false},
-  };
-  info.inputs = {{"in", "1", "yes", "u"}};
-  info.outputs = {{"out", "1", "", "u delayed, approximately"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<PadeDelay>(p); };
-  return info;
+  return kit::Describe<PadeDelay>(
+      {.name = "PadeDelay",
+       .family = "Continuous",
+       .description =
+           "The Pade approximant of a delay, exp(-s*delay), of the given order, as a transfer "
+           "function: the coefficient of s^k is (2n-k)! n! / ((2n)! k! (n-k)!) (-delay)^k in the "
+           "numerator and the same with +delay in the denominator, so order 1 is "
+           "(1 - s*delay/2)/(1 + s*delay/2). It has `order` states starting at zero and is direct "
+           "feedthrough (its high-frequency gain is (-1)^order); delay 0 is a pass-through.",
+       .params = {{.name = "delay",
+                   .required = true,
+                   .unit = "s",
+                   .description = "the delay approximated, >= 0"},
+                  {.name = "order",
+                   .kind = ParamKind::kInteger,
+                   .default_value = "1",
+                   .description = "order of the approximant, 1 to 10"}},
+       .inputs = {{.name = "in", .width = "1", .feedthrough = "yes", .description = "u"}},
+       .outputs = {{.name = "out", .width = "1", .description = "u delayed, approximately"}}});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -296,14 +322,10 @@ class Integrator : public Block {
  public:
   explicit Integrator(const BlockParams& p) {
     initial_ = ScalarOrVector(p, "initial", &scalar_initial_);
-    upper_ = p.Scalar("upper");
-    lower_ = p.Scalar("lower");
-    if (upper_ == -kInfinity) throw ParamError("upper", "the upper limit must not be -.inf");
-    if (lower_ == kInfinity) throw ParamError("lower", "the lower limit must not be .inf");
-    if (lower_ > upper_)
-      throw ParamError(
-          "lower", "the lower limit " + Fmt(lower_) + " is above the upper limit " + Fmt(upper_));
-    limited_ = std::isfinite(upper_) || std::isfinite(lower_);
+    const kit::Limits limits = kit::ReadLimits(p);
+    upper_ = limits.upper;
+    lower_ = limits.lower;
+    limited_ = limits.any_finite();
     locate_ = limited_ && p.Bool("zero_crossing");
     reset_ = IntegratorReset(IntegratorReset::Parse(p.Text("reset")));
     locate_reset_ = reset_.has_edges() && p.Bool("zero_crossing");
@@ -318,16 +340,10 @@ class Integrator : public Block {
     DeclareSampleTime(SampleTime::Continuous());
   }
 
-  void PropagateWidths(WidthContext& ctx) override {
-    PropagateElementwise(ctx);
-    if (ctx.stage() == WidthContext::Stage::kDefault && ctx.output_width(0) == kInheritedWidth) {
-      ctx.SetOutputWidth(0, 1);
-      if (ctx.input_width(0) == kInheritedWidth) ctx.SetInputWidth(0, 1);
-    }
-  }
+  void PropagateWidths(WidthContext& ctx) override { kit::PropagateElementwiseElseScalar(ctx); }
 
   void Setup() override {
-    width_ = ResolvedWidth(*this, "Integrator");
+    width_ = kit::ResolvedWidth(*this);
     DeclareContinuousStates(width_, IndexedNames("x", width_));
     reset_width_ = reset_port_ >= 0 ? inputs()[reset_port_].width : 0;
     limit_zcs_ = locate_ ? 2 * width_ : 0;
@@ -554,45 +570,72 @@ class Integrator : public Block {
 };
 
 BlockTypeInfo IntegratorInfo() {
-  BlockTypeInfo info;
-  info.name = "Integrator";
-  info.family = "Continuous";
-  info.description =
-      "x' = u, out = x, elementwise. With a finite `upper` or `lower`, the state is held at the "
-      "limit while the input pushes it outwards and released when the input turns back (ZC: "
-      "the crossing is located and the state set exactly to the limit; with zero_crossing: "
-      "false the limits are applied at major steps, and the output clamped in between). The width "
-      "is that of "
-      "`initial` when it is a vector, else inherited, and 1 when nothing else decides (a loop of "
-      "integrators and gains). An initial state outside the limits starts at the nearer limit. "
-      "With `reset`, an input `reset` resets the state to `initial` (or, with external_initial, "
-      "to the input x0, read at resets only): rising is a change of the reset signal from "
-      "negative to zero or positive, or from zero to positive (Simulink's rule), falling the "
-      "mirror image, either both, each a located zero crossing (with zero_crossing: false, "
-      "seen at major steps); level holds the state there while the reset signal is nonzero, "
-      "applied at major steps and time events. A reset input of width 1 resets every element. "
-      "With state_port, an output `state` carries the state and has no feedthrough, so x0 may "
-      "be computed from it without an algebraic loop (Simulink's bouncing ball).";
-  info.params = {
-      {"initial", ParamKind::kNumeric, "0", false, "", "x at the start: a scalar or a vector",
-       false},
-      {"upper", ParamKind::kScalar, ".inf", false, "", "upper limit of the state", true},
-      {"lower", ParamKind::kScalar, "-.inf", false, "", "lower limit of the state", true},
-      {"reset", ParamKind::kText, "none", false, "",
-       "none | rising | falling | either | level: what of the reset input resets the state"},
-      {"external_initial", ParamKind::kBool, "false", false, "",
-       "a reset sets the state to the x0 input instead of `initial`"},
-      {"state_port", ParamKind::kBool, "false", false, "",
-       "an output `state`: the state, without feedthrough from x0"},
-      ZeroCrossingParam(),
-  };
-  info.inputs = {{"in", "inherited", "no", "u, the derivative of the state"},
-                 {"reset", "1 or inherited", "no", "the reset signal (when reset != none)"},
-                 {"x0", "1 or inherited", "no", "the value a reset sets (when external_initial)"}};
-  info.outputs = {{"out", "width of initial, or inherited", "", "x"},
-                  {"state", "as out", "", "x, before a reset at the reset instant (state_port)"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<Integrator>(p); };
-  return info;
+  return kit::Describe<Integrator>(
+      {.name = "Integrator",
+       .family = "Continuous",
+       .description =
+           "x' = u, out = x, elementwise. With a finite `upper` or `lower`, the state is held at "
+           "the "
+           "limit while the input pushes it outwards and released when the input turns back (ZC: "
+           "the crossing is located and the state set exactly to the limit; with zero_crossing: "
+           "false the limits are applied at major steps, and the output clamped in between). The "
+           "width "
+           "is that of "
+           "`initial` when it is a vector, else inherited, and 1 when nothing else decides (a loop "
+           "of "
+           "integrators and gains). An initial state outside the limits starts at the nearer "
+           "limit. "
+           "With `reset`, an input `reset` resets the state to `initial` (or, with "
+           "external_initial, "
+           "to the input x0, read at resets only): rising is a change of the reset signal from "
+           "negative to zero or positive, or from zero to positive (Simulink's rule), falling the "
+           "mirror image, either both, each a located zero crossing (with zero_crossing: false, "
+           "seen at major steps); level holds the state there while the reset signal is nonzero, "
+           "applied at major steps and time events. A reset input of width 1 resets every element. "
+           "With state_port, an output `state` carries the state and has no feedthrough, so x0 may "
+           "be computed from it without an algebraic loop (Simulink's bouncing ball).",
+       .params = {{.name = "initial",
+                   .kind = ParamKind::kNumeric,
+                   .default_value = "0",
+                   .description = "x at the start: a scalar or a vector"},
+                  {.name = "upper",
+                   .default_value = ".inf",
+                   .description = "upper limit of the state",
+                   .allow_non_finite = true},
+                  {.name = "lower",
+                   .default_value = "-.inf",
+                   .description = "lower limit of the state",
+                   .allow_non_finite = true},
+                  {.name = "reset",
+                   .kind = ParamKind::kText,
+                   .default_value = "none",
+                   .description = "none | rising | falling | either | level: what of the reset "
+                                  "input resets the state"},
+                  {.name = "external_initial",
+                   .kind = ParamKind::kBool,
+                   .default_value = "false",
+                   .description = "a reset sets the state to the x0 input instead of `initial`"},
+                  {.name = "state_port",
+                   .kind = ParamKind::kBool,
+                   .default_value = "false",
+                   .description = "an output `state`: the state, without feedthrough from x0"},
+                  ZeroCrossingParam()},
+       .inputs = {{.name = "in",
+                   .width = "inherited",
+                   .feedthrough = "no",
+                   .description = "u, the derivative of the state"},
+                  {.name = "reset",
+                   .width = "1 or inherited",
+                   .feedthrough = "no",
+                   .description = "the reset signal (when reset != none)"},
+                  {.name = "x0",
+                   .width = "1 or inherited",
+                   .feedthrough = "no",
+                   .description = "the value a reset sets (when external_initial)"}},
+       .outputs = {{.name = "out", .width = "width of initial, or inherited", .description = "x"},
+                   {.name = "state",
+                    .width = "as out",
+                    .description = "x, before a reset at the reset instant (state_port)"}}});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -624,15 +667,10 @@ class Pid : public Block {
         d_(p.Scalar("D")),
         n_(p.Scalar("N")),
         initial_(p.Scalar("initial")),
-        upper_(p.Scalar("upper")),
+        upper_(kit::ReadLimits(p).upper),  // checks both limits
         lower_(p.Scalar("lower")) {
     if (!(n_ > 0))
       throw ParamError("N", "the filter coefficient N must be positive, got " + Fmt(n_));
-    if (upper_ == -kInfinity) throw ParamError("upper", "the upper limit must not be -.inf");
-    if (lower_ == kInfinity) throw ParamError("lower", "the lower limit must not be .inf");
-    if (lower_ > upper_)
-      throw ParamError(
-          "lower", "the lower limit " + Fmt(lower_) + " is above the upper limit " + Fmt(upper_));
     limited_ = std::isfinite(upper_) || std::isfinite(lower_);
     locate_ = limited_ && p.Bool("zero_crossing");
     if (!std::isfinite(b_)) throw ParamError("b", "must be finite");
@@ -782,30 +820,43 @@ class Pid : public Block {
 };
 
 BlockTypeInfo PidInfo() {
-  BlockTypeInfo info;
-  info.name = "PID";
-  info.family = "Continuous";
-  info.description =
-      "A PID controller in parallel form, P + I/s + D*N*s/(s+N), on the error at `in`. "
-      "`initial` is the integrator's start; the derivative filter's state starts at 0 "
-      "(Simulink's default). With a finite `upper` or `lower` the output is clamped to the "
-      "limits, and while it is saturated and the error would drive it further in, the "
-      "integrator stops (clamping anti-windup); with zero_crossing the saturation and the stop "
-      "are modes changed at located crossings of the unclamped output and of I*e.";
-  info.params = {
-      {"P", ParamKind::kScalar, "1", false, "", "proportional gain", false},
-      {"I", ParamKind::kScalar, "0", false, "", "integral gain", false},
-      {"D", ParamKind::kScalar, "0", false, "", "derivative gain", false},
-      {"N", ParamKind::kScalar, "100", false, "rad/s", "derivative filter coefficient, > 0", false},
-      {"initial", ParamKind::kScalar, "0", false, "", "the integrator's initial output", false},
-      {"upper", ParamKind::kScalar, ".inf", false, "", "upper output limit", true},
-      {"lower", ParamKind::kScalar, "-.inf", false, "", "lower output limit", true},
-      ZeroCrossingParam(),
-  };
-  info.inputs = {{"in", "1", "when P != 0 or D != 0", "e, the error"}};
-  info.outputs = {{"out", "1", "", "the control, clamped to [lower, upper]"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<Pid>(p, false); };
-  return info;
+  return kit::Describe<Pid>(
+      {.name = "PID",
+       .family = "Continuous",
+       .description =
+           "A PID controller in parallel form, P + I/s + D*N*s/(s+N), on the error at `in`. "
+           "`initial` is the integrator's start; the derivative filter's state starts at 0 "
+           "(Simulink's default). With a finite `upper` or `lower` the output is clamped to the "
+           "limits, and while it is saturated and the error would drive it further in, the "
+           "integrator stops (clamping anti-windup); with zero_crossing the saturation and the "
+           "stop "
+           "are modes changed at located crossings of the unclamped output and of I*e.",
+       .params = {{.name = "P", .default_value = "1", .description = "proportional gain"},
+                  {.name = "I", .default_value = "0", .description = "integral gain"},
+                  {.name = "D", .default_value = "0", .description = "derivative gain"},
+                  {.name = "N",
+                   .default_value = "100",
+                   .unit = "rad/s",
+                   .description = "derivative filter coefficient, > 0"},
+                  {.name = "initial",
+                   .default_value = "0",
+                   .description = "the integrator's initial output"},
+                  {.name = "upper",
+                   .default_value = ".inf",
+                   .description = "upper output limit",
+                   .allow_non_finite = true},
+                  {.name = "lower",
+                   .default_value = "-.inf",
+                   .description = "lower output limit",
+                   .allow_non_finite = true},
+                  ZeroCrossingParam()},
+       .inputs = {{.name = "in",
+                   .width = "1",
+                   .feedthrough = "when P != 0 or D != 0",
+                   .description = "e, the error"}},
+       .outputs = {{.name = "out",
+                    .width = "1",
+                    .description = "the control, clamped to [lower, upper]"}}});
 }
 
 BlockTypeInfo Pid2DofInfo() {
@@ -817,9 +868,10 @@ BlockTypeInfo Pid2DofInfo() {
       "while the output is saturated and I (ref - y) would drive it further). The setpoint "
       "weights shape the response to a reference step without changing the loop: c: 0 removes "
       "the derivative kick, b < 1 the proportional one. With b = c = 1 it is PID on ref - y.";
-  info.params.insert(info.params.end() - 1,
-                     {{"b", ParamKind::kScalar, "1", false, "", "setpoint weight of the P term"},
-                      {"c", ParamKind::kScalar, "1", false, "", "setpoint weight of the D term"}});
+  info.params.insert(
+      info.params.end() - 1,
+      {{.name = "b", .default_value = "1", .description = "setpoint weight of the P term"},
+       {.name = "c", .default_value = "1", .description = "setpoint weight of the D term"}});
   info.inputs = {{"ref", "1", "when P b != 0 or D c != 0", "the reference"},
                  {"y", "1", "when P != 0 or D != 0", "the measurement"}};
   info.factory = [](const BlockParams& p) { return std::make_unique<Pid>(p, true); };
