@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "blocks/kit.h"
 #include "engine/block.h"
 #include "engine/block_registry.h"
 #include "engine/params.h"
@@ -14,13 +15,6 @@
 
 namespace wiresim {
 namespace {
-
-// The width of output 0, read in Setup(): the compiler has fixed every width by then.
-int ResolvedWidth(const Block& b, const char* type) {
-  int w = b.outputs().at(0).width;
-  if (w < 1) throw std::logic_error(std::string(type) + ": Setup() before its width is known");
-  return w;
-}
 
 // ---- ZeroOrderHold ----
 //
@@ -35,7 +29,7 @@ class ZeroOrderHold : public Block {
     DeclareOutput("out");
   }
 
-  void Setup() override { held_.assign(ResolvedWidth(*this, "ZeroOrderHold"), 0.0); }
+  void Setup() override { held_.assign(kit::ResolvedWidth(*this), 0.0); }
 
   void Start(Context& /*ctx*/) override { std::fill(held_.begin(), held_.end(), 0.0); }
 
@@ -61,20 +55,20 @@ class ZeroOrderHold : public Block {
 };
 
 BlockTypeInfo ZeroOrderHoldInfo() {
-  BlockTypeInfo info;
-  info.name = "ZeroOrderHold";
-  info.family = "Discrete";
-  info.description =
-      "Samples its input at every hit k*sample_time and holds it until the next hit: at a hit "
-      "the output is the input of that instant, in between the input of the last hit (0 before "
-      "the first). Elementwise, inherited width.";
-  info.params = {
-      {"sample_time", ParamKind::kScalar, "", true, "s", "the sampling period, > 0", false},
-  };
-  info.inputs = {{"in", "inherited", "yes", "u"}};
-  info.outputs = {{"out", "as in", "", "u sampled and held"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<ZeroOrderHold>(p); };
-  return info;
+  return kit::Describe<ZeroOrderHold>(
+      {.name = "ZeroOrderHold",
+       .family = "Discrete",
+       .description =
+           "Samples its input at every hit k*sample_time and holds it until the next hit: at a hit "
+           "the output is the input of that instant, in between the input of the last hit (0 "
+           "before "
+           "the first). Elementwise, inherited width.",
+       .params = {{.name = "sample_time",
+                   .required = true,
+                   .unit = "s",
+                   .description = "the sampling period, > 0"}},
+       .inputs = {{.name = "in", .width = "inherited", .feedthrough = "yes", .description = "u"}},
+       .outputs = {{.name = "out", .width = "as in", .description = "u sampled and held"}}});
 }
 
 // ---- UnitDelay ----
@@ -86,34 +80,22 @@ BlockTypeInfo ZeroOrderHoldInfo() {
 // each hit the output changes to what the input was at the hit before.
 class UnitDelay : public Block {
  public:
-  explicit UnitDelay(const BlockParams& p) {
+  explicit UnitDelay(const BlockParams& p) : initial_(kit::ScalarOrVector(p, "initial")) {
     DeclareSampleTime(SampleTime::Discrete(p.Scalar("sample_time"), 0, "sample_time"));
-    const Value& v = p.Numeric("initial");
-    if (v.is_matrix())
-      throw ParamError("initial", "expected a scalar or a vector, got " + v.ShapeName());
-    scalar_initial_ = v.is_scalar();
-    initial_ = v.vector();
     DeclareInput("in", kInheritedWidth, /*direct_feedthrough=*/false);
-    DeclareOutput("out", scalar_initial_ ? kInheritedWidth : static_cast<int>(initial_.size()));
+    DeclareOutput("out", initial_.width());
   }
 
-  void PropagateWidths(WidthContext& ctx) override {
-    PropagateElementwise(ctx);
-    if (ctx.stage() == WidthContext::Stage::kDefault && ctx.output_width(0) == kInheritedWidth) {
-      ctx.SetOutputWidth(0, 1);
-      if (ctx.input_width(0) == kInheritedWidth) ctx.SetInputWidth(0, 1);
-    }
-  }
+  void PropagateWidths(WidthContext& ctx) override { kit::PropagateElementwiseElseScalar(ctx); }
 
   void Setup() override {
-    const int w = ResolvedWidth(*this, "UnitDelay");
+    const int w = kit::ResolvedWidth(*this);
     shown_.assign(w, 0.0);
     next_.assign(w, 0.0);
   }
 
   void Start(Context& /*ctx*/) override {
-    for (size_t i = 0; i < shown_.size(); ++i)
-      shown_[i] = initial_[scalar_initial_ ? 0 : static_cast<Eigen::Index>(i)];
+    for (size_t i = 0; i < shown_.size(); ++i) shown_[i] = initial_.at(i);
     next_ = shown_;
   }
 
@@ -132,30 +114,33 @@ class UnitDelay : public Block {
   }
 
  private:
-  Eigen::VectorXd initial_;
-  bool scalar_initial_ = true;
+  const kit::Broadcast initial_;
   std::vector<double> shown_;  // the output: the input of the previous hit
   std::vector<double> next_;   // the input of the last hit, shown from the next one
 };
 
 BlockTypeInfo UnitDelayInfo() {
-  BlockTypeInfo info;
-  info.name = "UnitDelay";
-  info.family = "Discrete";
-  info.description =
-      "A delay of one sample: at every hit k*sample_time the output becomes the input of the "
-      "previous hit (`initial` until the first hit has passed). The input is not direct "
-      "feedthrough, so a UnitDelay breaks an algebraic loop. Elementwise; the width is that of "
-      "`initial` when it is a vector, else inherited, and 1 when nothing else decides.";
-  info.params = {
-      {"sample_time", ParamKind::kScalar, "", true, "s", "the sampling period, > 0", false},
-      {"initial", ParamKind::kNumeric, "0", false, "",
-       "output until the first hit has passed: a scalar or a vector", false},
-  };
-  info.inputs = {{"in", "inherited", "no", "u"}};
-  info.outputs = {{"out", "width of initial, or inherited", "", "u of the previous hit"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<UnitDelay>(p); };
-  return info;
+  return kit::Describe<UnitDelay>(
+      {.name = "UnitDelay",
+       .family = "Discrete",
+       .description =
+           "A delay of one sample: at every hit k*sample_time the output becomes the input of the "
+           "previous hit (`initial` until the first hit has passed). The input is not direct "
+           "feedthrough, so a UnitDelay breaks an algebraic loop. Elementwise; the width is that "
+           "of "
+           "`initial` when it is a vector, else inherited, and 1 when nothing else decides.",
+       .params = {{.name = "sample_time",
+                   .required = true,
+                   .unit = "s",
+                   .description = "the sampling period, > 0"},
+                  {.name = "initial",
+                   .kind = ParamKind::kNumeric,
+                   .default_value = "0",
+                   .description = "output until the first hit has passed: a scalar or a vector"}},
+       .inputs = {{.name = "in", .width = "inherited", .feedthrough = "no", .description = "u"}},
+       .outputs = {{.name = "out",
+                    .width = "width of initial, or inherited",
+                    .description = "u of the previous hit"}}});
 }
 
 // ---- Memory ----

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "blocks/kit.h"
 #include "engine/block.h"
 #include "engine/block_registry.h"
 #include "engine/params.h"
@@ -52,18 +53,25 @@ class Scope : public Block {
 };
 
 BlockTypeInfo ScopeInfo() {
-  return {"Scope",
-          "Sinks and control of the run",
-          "Records its inputs on the output grid (every `decimation`-th point of it) and writes "
-          "them to one CSV file, DIR/<block name>.csv: a column `time`, then one column per "
-          "input named after it (`name[1]`...`name[n]` for an input of width n).",
-          {{"inputs", ParamKind::kNamesOrCount, "1", false, "",
-            "a list of input names, or a count n meaning in1..inn"},
-           {"decimation", ParamKind::kInteger, "1", false, "",
-            "record every n-th point of the output grid"}},
-          {{"one per name", "inherited", "yes", "the recorded signals"}},
-          {},
-          [](const BlockParams& p) { return std::make_unique<Scope>(p); }};
+  return kit::Describe<Scope>(
+      {.name = "Scope",
+       .family = "Sinks and control of the run",
+       .description =
+           "Records its inputs on the output grid (every `decimation`-th point of it) and writes "
+           "them to one CSV file, DIR/<block name>.csv: a column `time`, then one column per "
+           "input named after it (`name[1]`...`name[n]` for an input of width n).",
+       .params = {{.name = "inputs",
+                   .kind = ParamKind::kNamesOrCount,
+                   .default_value = "1",
+                   .description = "a list of input names, or a count n meaning in1..inn"},
+                  {.name = "decimation",
+                   .kind = ParamKind::kInteger,
+                   .default_value = "1",
+                   .description = "record every n-th point of the output grid"}},
+       .inputs = {{.name = "one per name",
+                   .width = "inherited",
+                   .feedthrough = "yes",
+                   .description = "the recorded signals"}}});
 }
 WIRESIM_REGISTER_BLOCK(ScopeInfo);
 
@@ -79,13 +87,12 @@ class Terminator : public Block {
 };
 
 BlockTypeInfo TerminatorInfo() {
-  return {"Terminator",
-          "Sinks and control of the run",
-          "Swallows a signal: connect an output nothing else uses.",
-          {},
-          {{"in", "inherited", "yes", "ignored"}},
-          {},
-          [](const BlockParams& p) { return std::make_unique<Terminator>(p); }};
+  return kit::Describe<Terminator>(
+      {.name = "Terminator",
+       .family = "Sinks and control of the run",
+       .description = "Swallows a signal: connect an output nothing else uses.",
+       .inputs = {
+           {.name = "in", .width = "inherited", .feedthrough = "yes", .description = "ignored"}}});
 }
 WIRESIM_REGISTER_BLOCK(TerminatorInfo);
 
@@ -139,7 +146,7 @@ class Stop : public Block {
  private:
   void RequestStop(Context& ctx, size_t element) const {
     std::string which = ctx.input(0).size() > 1 ? " element " + std::to_string(element + 1) : "";
-    ctx.RequestStop(fail_, "Stop block '" + name_ + "':" + which +
+    ctx.RequestStop(fail_, kit::BlockLabel(name_, "Stop") + ":" + which +
                                " input became positive at t=" + FormatDouble(ctx.time()));
   }
 
@@ -149,17 +156,23 @@ class Stop : public Block {
 };
 
 BlockTypeInfo StopInfo() {
-  return {"Stop",
-          "Sinks and control of the run",
-          "Ends the run at the instant its input (any element of it) first becomes positive; "
-          "the solver locates that instant (ZC). With `fail: true` that ending is a failure: "
-          "the exit status is 1. Example: `abs(theta) - pi/2` stops the run when the robot "
-          "falls.",
-          {{"fail", ParamKind::kBool, "false", false, "", "the stop is a failure (exit status 1)"},
-           ZeroCrossingParam()},
-          {{"in", "inherited", "yes", "stops the run when positive"}},
-          {},
-          [](const BlockParams& p) { return std::make_unique<Stop>(p); }};
+  return kit::Describe<Stop>(
+      {.name = "Stop",
+       .family = "Sinks and control of the run",
+       .description =
+           "Ends the run at the instant its input (any element of it) first becomes positive; "
+           "the solver locates that instant (ZC). With `fail: true` that ending is a failure: "
+           "the exit status is 1. Example: `abs(theta) - pi/2` stops the run when the robot "
+           "falls.",
+       .params = {{.name = "fail",
+                   .kind = ParamKind::kBool,
+                   .default_value = "false",
+                   .description = "the stop is a failure (exit status 1)"},
+                  ZeroCrossingParam()},
+       .inputs = {{.name = "in",
+                   .width = "inherited",
+                   .feedthrough = "yes",
+                   .description = "stops the run when positive"}}});
 }
 WIRESIM_REGISTER_BLOCK(StopInfo);
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "blocks/kit.h"
 #include "engine/block.h"
 #include "engine/block_registry.h"
 #include "engine/params.h"
@@ -17,11 +18,7 @@
 namespace wiresim {
 namespace {
 
-double FiniteScalar(const BlockParams& params, const std::string& name) {
-  double x = params.Scalar(name);
-  if (!std::isfinite(x)) throw ParamError(name, "must be finite, got " + FormatDouble(x));
-  return x;
-}
+using kit::Finite;
 
 // Constant: `value`, computed once.
 //
@@ -50,14 +47,17 @@ class Constant : public Block {
 };
 
 BlockTypeInfo ConstantInfo() {
-  return {"Constant",
-          "Sources",
-          "Outputs `value`, a scalar or a vector (the output's width is the vector's length). "
-          "Computed once, at the start of the run.",
-          {{"value", ParamKind::kNumeric, "", true, "", "the output: a scalar or a vector"}},
-          {},
-          {{"out", "size of value", "", "value"}},
-          [](const BlockParams& p) { return std::make_unique<Constant>(p); }};
+  return kit::Describe<Constant>(
+      {.name = "Constant",
+       .family = "Sources",
+       .description =
+           "Outputs `value`, a scalar or a vector (the output's width is the vector's length). "
+           "Computed once, at the start of the run.",
+       .params = {{.name = "value",
+                   .kind = ParamKind::kNumeric,
+                   .required = true,
+                   .description = "the output: a scalar or a vector"}},
+       .outputs = {{.name = "out", .width = "size of value", .description = "value"}}});
 }
 WIRESIM_REGISTER_BLOCK(ConstantInfo);
 
@@ -70,9 +70,9 @@ WIRESIM_REGISTER_BLOCK(ConstantInfo);
 class Step : public Block {
  public:
   explicit Step(const BlockParams& params)
-      : time_(FiniteScalar(params, "time")),
-        before_(FiniteScalar(params, "before")),
-        after_(FiniteScalar(params, "after")) {
+      : time_(Finite(params, "time")),
+        before_(Finite(params, "before")),
+        after_(Finite(params, "after")) {
     DeclareOutput("out", 1);
     DeclareSampleTime(SampleTime::Continuous());
   }
@@ -98,16 +98,21 @@ class Step : public Block {
 };
 
 BlockTypeInfo StepInfo() {
-  return {"Step",
-          "Sources",
-          "Outputs `before` for t < `time` and `after` from t = `time` on. The edge is a time "
-          "event: every solver lands on it exactly.",
-          {{"time", ParamKind::kScalar, "1", false, "s", "instant of the step"},
-           {"before", ParamKind::kScalar, "0", false, "", "output before the step"},
-           {"after", ParamKind::kScalar, "1", false, "", "output from the step on"}},
-          {},
-          {{"out", "1", "", "before, then after"}},
-          [](const BlockParams& p) { return std::make_unique<Step>(p); }};
+  return kit::Describe<Step>(
+      {.name = "Step",
+       .family = "Sources",
+       .description =
+           "Outputs `before` for t < `time` and `after` from t = `time` on. The edge is a time "
+           "event: every solver lands on it exactly.",
+       .params = {{.name = "time",
+                   .default_value = "1",
+                   .unit = "s",
+                   .description = "instant of the step"},
+                  {.name = "before", .default_value = "0", .description = "output before the step"},
+                  {.name = "after",
+                   .default_value = "1",
+                   .description = "output from the step on"}},
+       .outputs = {{.name = "out", .width = "1", .description = "before, then after"}}});
 }
 WIRESIM_REGISTER_BLOCK(StepInfo);
 
@@ -119,9 +124,9 @@ WIRESIM_REGISTER_BLOCK(StepInfo);
 class Ramp : public Block {
  public:
   explicit Ramp(const BlockParams& params)
-      : slope_(FiniteScalar(params, "slope")),
-        start_(FiniteScalar(params, "start")),
-        initial_(FiniteScalar(params, "initial")) {
+      : slope_(Finite(params, "slope")),
+        start_(Finite(params, "start")),
+        initial_(Finite(params, "initial")) {
     DeclareOutput("out", 1);
     DeclareSampleTime(SampleTime::Continuous());
   }
@@ -149,16 +154,24 @@ class Ramp : public Block {
 };
 
 BlockTypeInfo RampInfo() {
-  return {"Ramp",
-          "Sources",
-          "Outputs `initial` for t < `start`, then `initial + slope*(t - start)`. The start is a "
-          "time event.",
-          {{"slope", ParamKind::kScalar, "1", false, "1/s", "rate of change after the start"},
-           {"start", ParamKind::kScalar, "0", false, "s", "instant the ramp starts"},
-           {"initial", ParamKind::kScalar, "0", false, "", "output before the start"}},
-          {},
-          {{"out", "1", "", "the ramp"}},
-          [](const BlockParams& p) { return std::make_unique<Ramp>(p); }};
+  return kit::Describe<Ramp>(
+      {.name = "Ramp",
+       .family = "Sources",
+       .description =
+           "Outputs `initial` for t < `start`, then `initial + slope*(t - start)`. The start is a "
+           "time event.",
+       .params = {{.name = "slope",
+                   .default_value = "1",
+                   .unit = "1/s",
+                   .description = "rate of change after the start"},
+                  {.name = "start",
+                   .default_value = "0",
+                   .unit = "s",
+                   .description = "instant the ramp starts"},
+                  {.name = "initial",
+                   .default_value = "0",
+                   .description = "output before the start"}},
+       .outputs = {{.name = "out", .width = "1", .description = "the ramp"}}});
 }
 WIRESIM_REGISTER_BLOCK(RampInfo);
 
@@ -170,10 +183,10 @@ class Sine : public Block {
 
  public:
   explicit Sine(const BlockParams& params)
-      : amplitude_(FiniteScalar(params, "amplitude")),
-        frequency_(FiniteScalar(params, "frequency")),
-        phase_(FiniteScalar(params, "phase")),
-        bias_(FiniteScalar(params, "bias")) {
+      : amplitude_(Finite(params, "amplitude")),
+        frequency_(Finite(params, "frequency")),
+        phase_(Finite(params, "phase")),
+        bias_(Finite(params, "bias")) {
     DeclareOutput("out", 1);
     DeclareSampleTime(SampleTime::Continuous());
     // The signal's time scale bounds the step (docs/user-guide.md, Accuracy):
@@ -190,17 +203,23 @@ class Sine : public Block {
 };
 
 BlockTypeInfo SineInfo() {
-  return {"Sine",
-          "Sources",
-          "Outputs `bias + amplitude*sin(frequency*t + phase)`. The variable-step solvers' "
-          "step is at most a quarter period, so that no zero of the sine is stepped over.",
-          {{"amplitude", ParamKind::kScalar, "1", false, "", "peak deviation from the bias"},
-           {"frequency", ParamKind::kScalar, "1", false, "rad/s", "angular frequency"},
-           {"phase", ParamKind::kScalar, "0", false, "rad", "phase at t = 0"},
-           {"bias", ParamKind::kScalar, "0", false, "", "offset added to the sine"}},
-          {},
-          {{"out", "1", "", "the sine wave"}},
-          [](const BlockParams& p) { return std::make_unique<Sine>(p); }};
+  return kit::Describe<Sine>(
+      {.name = "Sine",
+       .family = "Sources",
+       .description =
+           "Outputs `bias + amplitude*sin(frequency*t + phase)`. The variable-step solvers' "
+           "step is at most a quarter period, so that no zero of the sine is stepped over.",
+       .params =
+           {{.name = "amplitude",
+             .default_value = "1",
+             .description = "peak deviation from the bias"},
+            {.name = "frequency",
+             .default_value = "1",
+             .unit = "rad/s",
+             .description = "angular frequency"},
+            {.name = "phase", .default_value = "0", .unit = "rad", .description = "phase at t = 0"},
+            {.name = "bias", .default_value = "0", .description = "offset added to the sine"}},
+       .outputs = {{.name = "out", .width = "1", .description = "the sine wave"}}});
 }
 WIRESIM_REGISTER_BLOCK(SineInfo);
 
@@ -218,16 +237,13 @@ class Clock : public Block {
 };
 
 BlockTypeInfo ClockInfo() {
-  return {"Clock",
-          "Sources",
-          "Outputs the simulation time t.",
-          {},
-          {},
-          {{"out", "1", "", "t, in seconds"}},
-          [](const BlockParams& p) { return std::make_unique<Clock>(p); }};
+  return kit::Describe<Clock>(
+      {.name = "Clock",
+       .family = "Sources",
+       .description = "Outputs the simulation time t.",
+       .outputs = {{.name = "out", .width = "1", .description = "t, in seconds"}}});
 }
 WIRESIM_REGISTER_BLOCK(ClockInfo);
-
 
 }  // namespace
 }  // namespace wiresim

@@ -20,6 +20,7 @@
 #include <span>
 #include <string>
 
+#include "blocks/kit.h"
 #include "engine/block.h"
 #include "engine/block_registry.h"
 #include "engine/params.h"
@@ -126,42 +127,63 @@ class Twbmr : public Block {
 };
 
 BlockTypeInfo TwbmrInfo() {
-  BlockTypeInfo info;
-  info.name = "TWBMR";
-  info.family = "Two-wheeled balancing mobile robot";
-  info.description =
-      "The nonlinear two-wheeled balancing mobile robot of Abougarair and Elmolih (2020), "
-      "equations (1)-(2), with theta the tilt from upright (the paper's theta_p - pi): "
-      "beta*xdd - Mp*l*cos(theta)*thdd = -(2*ke*km/(R*r^2))*xd + (2*km/(R*r))*Va - "
-      "Mp*l*thd^2*sin(theta) - F and (Ip + Mp*l^2)*thdd - Mp*l*cos(theta)*xdd = "
-      "(2*ke*km/(R*r))*xd - (2*km/R)*Va + Mp*g*l*sin(theta) + F*Z*cos(theta), beta = 2*Mw + "
-      "2*Iw/r^2 + Mp, solved in closed form for the two accelerations. Four states [x, xdot, "
-      "theta, thetadot], which are the outputs; the defaults are the parameter set (Ooi, 2003) "
-      "that reproduces the paper's transfer functions (39).";
-  info.params = {
-      {"Mp", ParamKind::kScalar, "1.13", false, "kg", "body mass", false},
-      {"Mw", ParamKind::kScalar, "0.03", false, "kg", "wheel mass", false},
-      {"Ip", ParamKind::kScalar, "0.0041", false, "kg m^2", "body inertia", false},
-      {"Iw", ParamKind::kScalar, "0.000039", false, "kg m^2", "wheel inertia", false},
-      {"l", ParamKind::kScalar, "0.07", false, "m", "wheel axle to the body's centre of gravity",
-       false},
-      {"r", ParamKind::kScalar, "0.051", false, "m", "wheel radius", false},
-      {"km", ParamKind::kScalar, "0.006123", false, "N m/A", "motor torque constant", false},
-      {"ke", ParamKind::kScalar, "0.006087", false, "V s/rad", "back-EMF constant", false},
-      {"R", ParamKind::kScalar, "3", false, "ohm", "motor resistance", false},
-      {"g", ParamKind::kScalar, "9.8", false, "m/s^2", "gravity", false},
-      {"Z", ParamKind::kScalar, "0", false, "m", "height at which the disturbance F acts", false},
-      {"initial", ParamKind::kVector, "[0, 0, 0, 0]", false, "",
-       "[x (m), xdot (m/s), theta (rad), thetadot (rad/s)] at the start", false},
-  };
-  info.inputs = {{"Va", "1", "no", "motor voltage (V)"},
-                 {"F", "1", "no", "disturbance force (N); 0 when unconnected"}};
-  info.outputs = {{"x", "1", "", "position (m)"},
-                  {"xdot", "1", "", "velocity (m/s)"},
-                  {"theta", "1", "", "tilt from upright (rad)"},
-                  {"thetadot", "1", "", "tilt rate (rad/s)"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<Twbmr>(p); };
-  return info;
+  return kit::Describe<Twbmr>(
+      {.name = "TWBMR",
+       .family = "Two-wheeled balancing mobile robot",
+       .description =
+           "The nonlinear two-wheeled balancing mobile robot of Abougarair and Elmolih (2020), "
+           "equations (1)-(2), with theta the tilt from upright (the paper's theta_p - pi): "
+           "beta*xdd - Mp*l*cos(theta)*thdd = -(2*ke*km/(R*r^2))*xd + (2*km/(R*r))*Va - "
+           "Mp*l*thd^2*sin(theta) - F and (Ip + Mp*l^2)*thdd - Mp*l*cos(theta)*xdd = "
+           "(2*ke*km/(R*r))*xd - (2*km/R)*Va + Mp*g*l*sin(theta) + F*Z*cos(theta), beta = 2*Mw + "
+           "2*Iw/r^2 + Mp, solved in closed form for the two accelerations. Four states [x, xdot, "
+           "theta, thetadot], which are the outputs; the defaults are the parameter set (Ooi, "
+           "2003) "
+           "that reproduces the paper's transfer functions (39).",
+       .params =
+           {{.name = "Mp", .default_value = "1.13", .unit = "kg", .description = "body mass"},
+            {.name = "Mw", .default_value = "0.03", .unit = "kg", .description = "wheel mass"},
+            {.name = "Ip",
+             .default_value = "0.0041",
+             .unit = "kg m^2",
+             .description = "body inertia"},
+            {.name = "Iw",
+             .default_value = "0.000039",
+             .unit = "kg m^2",
+             .description = "wheel inertia"},
+            {.name = "l",
+             .default_value = "0.07",
+             .unit = "m",
+             .description = "wheel axle to the body's centre of gravity"},
+            {.name = "r", .default_value = "0.051", .unit = "m", .description = "wheel radius"},
+            {.name = "km",
+             .default_value = "0.006123",
+             .unit = "N m/A",
+             .description = "motor torque constant"},
+            {.name = "ke",
+             .default_value = "0.006087",
+             .unit = "V s/rad",
+             .description = "back-EMF constant"},
+            {.name = "R", .default_value = "3", .unit = "ohm", .description = "motor resistance"},
+            {.name = "g", .default_value = "9.8", .unit = "m/s^2", .description = "gravity"},
+            {.name = "Z",
+             .default_value = "0",
+             .unit = "m",
+             .description = "height at which the disturbance F acts"},
+            {.name = "initial",
+             .kind = ParamKind::kVector,
+             .default_value = "[0, 0, 0, 0]",
+             .description = "[x (m), xdot (m/s), theta (rad), thetadot (rad/s)] at the start"}},
+       .inputs =
+           {{.name = "Va", .width = "1", .feedthrough = "no", .description = "motor voltage (V)"},
+            {.name = "F",
+             .width = "1",
+             .feedthrough = "no",
+             .description = "disturbance force (N); 0 when unconnected"}},
+       .outputs = {{.name = "x", .width = "1", .description = "position (m)"},
+                   {.name = "xdot", .width = "1", .description = "velocity (m/s)"},
+                   {.name = "theta", .width = "1", .description = "tilt from upright (rad)"},
+                   {.name = "thetadot", .width = "1", .description = "tilt rate (rad/s)"}}});
 }
 WIRESIM_REGISTER_BLOCK(TwbmrInfo);
 
@@ -195,31 +217,20 @@ class SlidingMode : public Block {
   void PropagateWidths(WidthContext& /*ctx*/) override {}
 
   void Setup() override {
-    if (zero_crossing_) DeclareZeroCrossings(1);
+    if (!zero_crossing_) return;
+    sgn_.Resize(1);
+    DeclareZeroCrossings(1);
   }
 
-  void Start(Context& /*ctx*/) override {
-    mode_ = 0;
-    crossed_at_ = std::nan("");
-  }
+  void Start(Context& /*ctx*/) override { sgn_.Reset(); }
 
-  bool UpdateModes(Context& ctx) override {
-    if (!zero_crossing_) return false;
-    int m = SignOf(ctx.input_scalar(0));
-    // Right after a located crossing, s may sit at exactly zero: keep the crossing's direction.
-    if (m == 0 && crossed_at_ == ctx.time()) return false;
-    if (m == mode_) return false;
-    mode_ = m;
-    return true;
-  }
+  // Right after a located crossing, s may sit at exactly zero: it keeps the crossing's direction.
+  bool UpdateModes(Context& ctx) override { return sgn_.Follow(ctx.input(0), ctx.time()); }
 
   void CalcZeroCrossings(Context& ctx, std::span<double> g) override { g[0] = ctx.input_scalar(0); }
 
   void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
-    if (directions[0] == 0) return;
-    int m = SignOf(ctx.input_scalar(0));
-    mode_ = m != 0 ? m : directions[0];
-    crossed_at_ = ctx.time();
+    sgn_.Cross(ctx.input(0), directions, ctx.time());
   }
 
   void CalcOutputs(Context& ctx) override {
@@ -228,43 +239,50 @@ class SlidingMode : public Block {
     if (boundary_ > 0) {
       sw = std::clamp(s / boundary_, -1.0, 1.0);
     } else if (zero_crossing_) {
-      sw = mode_;
+      sw = sgn_[0];
     } else {
-      sw = SignOf(s);
+      sw = kit::SignOf(s);
     }
     ctx.output(0)[0] = ueq - gain_ * sw;
   }
 
  private:
-  static int SignOf(double x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
-
   const double gain_, boundary_;
   const bool zero_crossing_;  // a ZC mode is kept only for the discontinuous law
-  int mode_ = 0;              // sgn(s) as frozen at the last major step or event
-  double crossed_at_ = std::nan("");
+  kit::SignModes sgn_;        // sgn(s) as frozen at the last major step or event
 };
 
 BlockTypeInfo SlidingModeInfo() {
-  BlockTypeInfo info;
-  info.name = "SlidingMode";
-  info.family = "Two-wheeled balancing mobile robot";
-  info.description =
-      "The sliding-mode control law u = ueq - gain*sgn(s) of the paper's (21) and (30): `s` is "
-      "the sliding surface, `ueq` the equivalent control. With boundary > 0, sgn(s) is replaced "
-      "by sat(s/boundary), a boundary layer that removes chattering (and the zero crossing). "
-      "With boundary 0, sgn is ZC: frozen while the solver integrates, changed at the located "
-      "crossing; an s exactly 0 at the start gives sgn 0 at that instant only, then the sign of "
-      "the side it leaves towards.";
-  info.params = {
-      {"gain", ParamKind::kScalar, "", true, "", "switching gain, in the units of u", false},
-      {"boundary", ParamKind::kScalar, "0", false, "",
-       "boundary layer half-width, in the units of s (0: the discontinuous sgn)", false},
-      ZeroCrossingParam(),
-  };
-  info.inputs = {{"s", "1", "yes", "sliding surface"}, {"ueq", "1", "yes", "equivalent control"}};
-  info.outputs = {{"u", "1", "", "ueq - gain*sgn(s), or ueq - gain*sat(s/boundary)"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<SlidingMode>(p); };
-  return info;
+  return kit::Describe<SlidingMode>(
+      {.name = "SlidingMode",
+       .family = "Two-wheeled balancing mobile robot",
+       .description =
+           "The sliding-mode control law u = ueq - gain*sgn(s) of the paper's (21) and (30): `s` "
+           "is "
+           "the sliding surface, `ueq` the equivalent control. With boundary > 0, sgn(s) is "
+           "replaced "
+           "by sat(s/boundary), a boundary layer that removes chattering (and the zero crossing). "
+           "With boundary 0, sgn is ZC: frozen while the solver integrates, changed at the located "
+           "crossing; an s exactly 0 at the start gives sgn 0 at that instant only, then the sign "
+           "of "
+           "the side it leaves towards.",
+       .params = {{.name = "gain",
+                   .required = true,
+                   .description = "switching gain, in the units of u"},
+                  {.name = "boundary",
+                   .default_value = "0",
+                   .description =
+                       "boundary layer half-width, in the units of s (0: the discontinuous sgn)"},
+                  ZeroCrossingParam()},
+       .inputs =
+           {{.name = "s", .width = "1", .feedthrough = "yes", .description = "sliding surface"},
+            {.name = "ueq",
+             .width = "1",
+             .feedthrough = "yes",
+             .description = "equivalent control"}},
+       .outputs = {{.name = "u",
+                    .width = "1",
+                    .description = "ueq - gain*sgn(s), or ueq - gain*sat(s/boundary)"}}});
 }
 WIRESIM_REGISTER_BLOCK(SlidingModeInfo);
 
