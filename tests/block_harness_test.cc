@@ -102,6 +102,7 @@ TEST(KitTest, ChoiceParamListsItsOptions) {
   ParamSpec p = kit::ChoiceParam("method", {"linear", "nearest", "cubic"}, "interpolation");
   EXPECT_EQ(p.default_value, "\"linear\"");
   EXPECT_EQ(p.description, "interpolation: \"linear\", \"nearest\" or \"cubic\"");
+  EXPECT_EQ(p.choices, (std::vector<std::string>{"linear", "nearest", "cubic"}));
   EXPECT_EQ(kit::BlockLabel("plant.k", "Gain"), "block 'plant.k' (Gain)");
 }
 

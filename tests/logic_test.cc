@@ -69,7 +69,7 @@ TEST(RelayTest, BadPointsAreLocatedErrors) {
   EXPECT_TRUE(Contains(err, "test.yaml:3:")) << err;
   EXPECT_TRUE(Contains(err, "parameter 'on_point'")) << err;
   err = BlockHarness::BuildError("Relay", "initial: maybe");
-  EXPECT_TRUE(Contains(err, "\"off\" or \"on\"")) << err;
+  EXPECT_TRUE(Contains(err, "'maybe' is not one of 'off', 'on'")) << err;
 }
 
 // The relay of the sine: on at pi/6 + 2 pi k (sin t rising through 0.5), off at 7 pi/6 + 2 pi k
@@ -193,7 +193,7 @@ TEST(RelationalOperatorTest, SwitchingInstantsOfASine) {
 TEST(RelationalOperatorTest, BadOperatorIsALocatedError) {
   std::string err = BlockHarness::BuildError("RelationalOperator", "operator: \"=<\"");
   EXPECT_TRUE(Contains(err, "test.yaml:3:")) << err;
-  EXPECT_TRUE(Contains(err, "\"<\", \"<=\", \">\", \">=\", \"==\" or \"!=\"")) << err;
+  EXPECT_TRUE(Contains(err, "is not one of '<', '<=', '>', '>=', '==', '!='")) << err;
 }
 
 // ---- LogicalOperator ----

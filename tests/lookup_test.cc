@@ -78,7 +78,7 @@ TEST(Lookup1DTest, BadTablesAreLocatedErrors) {
   err = BlockHarness::BuildError("Lookup1D", "table: [1, 2]");
   EXPECT_TRUE(Contains(err, "missing required parameter 'breakpoints'")) << err;
   err = BlockHarness::BuildError("Lookup1D", "breakpoints: [0, 1], table: [1, 2], method: cubic");
-  EXPECT_TRUE(Contains(err, "\"linear\" or \"nearest\"")) << err;
+  EXPECT_TRUE(Contains(err, "'cubic' is not one of 'linear', 'nearest'")) << err;
 }
 
 // Rows [0, 1], columns [0, 2, 4]; table(r, c) = 10 r + c at the nodes, which bilinear

@@ -128,7 +128,7 @@ TEST(SwitchTest, BadCriteriaIsALocatedError) {
   std::string err = BlockHarness::BuildError("Switch", "criteria: \"u2 >= 0\"");
   EXPECT_TRUE(Contains(err, "test.yaml:3:")) << err;
   EXPECT_TRUE(Contains(err, "parameter 'criteria'")) << err;
-  EXPECT_TRUE(Contains(err, "\"u2 >= threshold\", \"u2 > threshold\" or \"u2 != 0\"")) << err;
+  EXPECT_TRUE(Contains(err, "is not one of 'u2 >= threshold', 'u2 > threshold', 'u2 != 0'")) << err;
 }
 
 // ---- MinMax ----

@@ -54,7 +54,9 @@ TEST(SwitchingExamples, ThermostatCyclesAsTheClosedFormSays) {
     worst = std::max(worst, std::abs(row[1] - exact));
     double to_switch =
         std::min(row[0] - st.t0, k + 1 < stretches.size() ? stretches[k + 1].t0 - row[0] : 1e9);
-    if (to_switch > 5e-3) EXPECT_EQ(row[2], st.target == 45 ? 40 : 0) << "t=" << row[0];
+    if (to_switch > 5e-3) {
+      EXPECT_EQ(row[2], st.target == 45 ? 40 : 0) << "t=" << row[0];
+    }
     if (r > 0) {
       transitions += row[2] != s.rows[r - 1][2];
       expected_transitions += k != 0 && stretches[k].t0 > s.rows[r - 1][0];
