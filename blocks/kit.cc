@@ -36,7 +36,8 @@ ParamSpec ChoiceParam(const std::string& name, std::vector<std::string> options,
   return {.name = name,
           .kind = ParamKind::kText,
           .default_value = "\"" + options.at(0) + "\"",
-          .description = description + ": " + list};
+          .description = description + ": " + list,
+          .choices = std::move(options)};
 }
 
 std::string BlockLabel(const std::string& name, const std::string& type) {

@@ -98,7 +98,9 @@ BlockTypeInfo Describe(BlockTypeInfo info) {
 inline ParamSpec ZeroCrossingParam() { return wiresim::ZeroCrossingParam(); }
 
 // A text parameter that is one of `options`; the first is the default. Its description lists
-// them, so the catalogue cannot forget one. Read it with Choice().
+// them, so the catalogue cannot forget one, and they are its ParamSpec::choices, so the
+// compiler rejects any other text (located) and `wiresim schema` makes them an enumeration.
+// Read it with Choice().
 ParamSpec ChoiceParam(const std::string& name, std::vector<std::string> options,
                       const std::string& description);
 
