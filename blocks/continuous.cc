@@ -57,13 +57,6 @@ Eigen::VectorXd ScalarOrVector(const BlockParams& p, const std::string& name, bo
   return v.vector();
 }
 
-// The width of output 0, read in Setup(): the compiler has fixed every width by then.
-int ResolvedWidth(const Block& b, const char* type) {
-  int w = b.outputs().at(0).width;
-  if (w < 1) throw std::logic_error(std::string(type) + ": Setup() before its width is known");
-  return w;
-}
-
 std::string Fmt(double x) { return FormatDouble(x); }
 
 // ---------------------------------------------------------------------------------------------
@@ -907,16 +900,10 @@ class TransportDelay : public Block {
     }
   }
 
-  void PropagateWidths(WidthContext& ctx) override {
-    PropagateElementwise(ctx);
-    if (ctx.stage() == WidthContext::Stage::kDefault && ctx.output_width(0) == kInheritedWidth) {
-      ctx.SetOutputWidth(0, 1);
-      if (ctx.input_width(0) == kInheritedWidth) ctx.SetInputWidth(0, 1);
-    }
-  }
+  void PropagateWidths(WidthContext& ctx) override { kit::PropagateElementwiseElseScalar(ctx); }
 
   void Setup() override {
-    width_ = ResolvedWidth(*this, "TransportDelay");
+    width_ = kit::ResolvedWidth(*this);
     if (scalar_initial_) initial_ = Eigen::VectorXd::Constant(width_, initial_[0]);
     Reserve(64);
   }
@@ -1048,24 +1035,27 @@ class TransportDelay : public Block {
 };
 
 BlockTypeInfo TransportDelayInfo() {
-  BlockTypeInfo info;
-  info.name = "TransportDelay";
-  info.family = "Continuous";
-  info.description =
-      "y(t) = u(t - delay), and `initial` before t = start + delay (that instant is a time "
-      "event). The input's past is recorded at every major step and interpolated linearly; the "
-      "variable-step solvers never step further than the delay, and the history covers two "
-      "delays, so its memory is bounded by the delay, not by the run. The input is not direct "
-      "feedthrough (delay 0 is a pass-through, which is). Elementwise on vectors.";
-  info.params = {
-      {"delay", ParamKind::kScalar, "", true, "s", "the delay, >= 0", false},
-      {"initial", ParamKind::kNumeric, "0", false, "",
-       "output before start + delay: a scalar or a vector", false},
-  };
-  info.inputs = {{"in", "inherited", "no (yes when delay = 0)", "u"}};
-  info.outputs = {{"out", "as in", "", "u(t - delay)"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<TransportDelay>(p); };
-  return info;
+  return kit::Describe<TransportDelay>(
+      {.name = "TransportDelay",
+       .family = "Continuous",
+       .description =
+           "y(t) = u(t - delay), and `initial` before t = start + delay (that instant is a time "
+           "event). The input's past is recorded at every major step and interpolated linearly; "
+           "the "
+           "variable-step solvers never step further than the delay, and the history covers two "
+           "delays, so its memory is bounded by the delay, not by the run. The input is not direct "
+           "feedthrough (delay 0 is a pass-through, which is). Elementwise on vectors.",
+       .params =
+           {{.name = "delay", .required = true, .unit = "s", .description = "the delay, >= 0"},
+            {.name = "initial",
+             .kind = ParamKind::kNumeric,
+             .default_value = "0",
+             .description = "output before start + delay: a scalar or a vector"}},
+       .inputs = {{.name = "in",
+                   .width = "inherited",
+                   .feedthrough = "no (yes when delay = 0)",
+                   .description = "u"}},
+       .outputs = {{.name = "out", .width = "as in", .description = "u(t - delay)"}}});
 }
 
 }  // namespace

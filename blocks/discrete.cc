@@ -197,23 +197,25 @@ class Memory : public Block {
 };
 
 BlockTypeInfo MemoryInfo() {
-  BlockTypeInfo info;
-  info.name = "Memory";
-  info.family = "Discrete";
-  info.description =
-      "Simulink's Memory block: the output is the input at the previous major step (the "
-      "previous accepted solver step or event), `initial` until the first major step has "
-      "passed, and constant between major steps. The input is not direct feedthrough, so a "
-      "Memory breaks an algebraic loop. Elementwise; the width is that of `initial` when it is "
-      "a vector, else inherited, and 1 when nothing else decides.";
-  info.params = {
-      {"initial", ParamKind::kNumeric, "0", false, "",
-       "output until the first major step has passed: a scalar or a vector"},
-  };
-  info.inputs = {{"in", "inherited", "no", "u"}};
-  info.outputs = {{"out", "width of initial, or inherited", "", "u at the previous major step"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<Memory>(p); };
-  return info;
+  return kit::Describe<Memory>(
+      {.name = "Memory",
+       .family = "Discrete",
+       .description =
+           "Simulink's Memory block: the output is the input at the previous major step (the "
+           "previous accepted solver step or event), `initial` until the first major step has "
+           "passed, and constant between major steps. The input is not direct feedthrough, so a "
+           "Memory breaks an algebraic loop. Elementwise; the width is that of `initial` when it "
+           "is "
+           "a vector, else inherited, and 1 when nothing else decides.",
+       .params = {{.name = "initial",
+                   .kind = ParamKind::kNumeric,
+                   .default_value = "0",
+                   .description =
+                       "output until the first major step has passed: a scalar or a vector"}},
+       .inputs = {{.name = "in", .width = "inherited", .feedthrough = "no", .description = "u"}},
+       .outputs = {{.name = "out",
+                    .width = "width of initial, or inherited",
+                    .description = "u at the previous major step"}}});
 }
 
 }  // namespace

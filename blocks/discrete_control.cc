@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "blocks/kit.h"
 #include "engine/block.h"
 #include "engine/block_registry.h"
 #include "engine/params.h"
@@ -17,24 +18,29 @@
 namespace wiresim {
 namespace {
 
-// Reads `upper` and `lower` (infinite allowed), lower <= upper.
+// Reads `upper` and `lower` (infinite allowed), lower <= upper: the kit's one check.
 void ReadLimits(const BlockParams& p, double* lower, double* upper) {
-  *upper = p.Scalar("upper");
-  *lower = p.Scalar("lower");
-  if (*upper == -kInfinity) throw ParamError("upper", "the upper limit must not be -.inf");
-  if (*lower == kInfinity) throw ParamError("lower", "the lower limit must not be .inf");
-  if (*lower > *upper)
-    throw ParamError("lower", "the lower limit " + FormatDouble(*lower) +
-                                  " is above the upper limit " + FormatDouble(*upper));
+  const kit::Limits limits = kit::ReadLimits(p);
+  *lower = limits.lower;
+  *upper = limits.upper;
 }
 
 std::vector<ParamSpec> LimitParams() {
-  return {{"upper", ParamKind::kScalar, ".inf", false, "", "upper limit", true},
-          {"lower", ParamKind::kScalar, "-.inf", false, "", "lower limit", true}};
+  return {{.name = "upper",
+           .default_value = ".inf",
+           .description = "upper limit",
+           .allow_non_finite = true},
+          {.name = "lower",
+           .default_value = "-.inf",
+           .description = "lower limit",
+           .allow_non_finite = true}};
 }
 
 ParamSpec SampleTimeParam() {
-  return {"sample_time", ParamKind::kScalar, "", true, "s", "the sampling period T, > 0"};
+  return {.name = "sample_time",
+          .required = true,
+          .unit = "s",
+          .description = "the sampling period T, > 0"};
 }
 
 // ---- DiscreteIntegrator ----
@@ -158,10 +164,15 @@ BlockTypeInfo DiscreteIntegratorInfo() {
       "u(n-1))/2, held between hits. The limits clamp the state (and so the output) at every "
       "hit. The input is direct feedthrough for backward_euler and trapezoidal only.";
   info.params = {
-      {"method", ParamKind::kText, "forward_euler", false, "",
-       "forward_euler | backward_euler | trapezoidal"},
-      {"gain", ParamKind::kScalar, "1", false, "", "K, the integrator's gain"},
-      {"initial", ParamKind::kNumeric, "0", false, "", "the output at the first hit"},
+      {.name = "method",
+       .kind = ParamKind::kText,
+       .default_value = "forward_euler",
+       .description = "forward_euler | backward_euler | trapezoidal"},
+      {.name = "gain", .default_value = "1", .description = "K, the integrator's gain"},
+      {.name = "initial",
+       .kind = ParamKind::kNumeric,
+       .default_value = "0",
+       .description = "the output at the first hit"},
   };
   for (ParamSpec& s : LimitParams()) info.params.push_back(s);
   info.params.push_back(SampleTimeParam());
@@ -240,11 +251,14 @@ BlockTypeInfo DiscretePidInfo() {
       "(as PID's `initial`). With limits the output is clamped and the integrator stops while "
       "the output is saturated and I e would drive it further (clamping anti-windup, as PID).";
   info.params = {
-      {"P", ParamKind::kScalar, "1", false, "", "proportional gain"},
-      {"I", ParamKind::kScalar, "0", false, "", "integral gain"},
-      {"D", ParamKind::kScalar, "0", false, "", "derivative gain"},
-      {"N", ParamKind::kScalar, "100", false, "rad/s", "derivative filter coefficient, > 0"},
-      {"initial", ParamKind::kScalar, "0", false, "", "the integral term's initial value"},
+      {.name = "P", .default_value = "1", .description = "proportional gain"},
+      {.name = "I", .default_value = "0", .description = "integral gain"},
+      {.name = "D", .default_value = "0", .description = "derivative gain"},
+      {.name = "N",
+       .default_value = "100",
+       .unit = "rad/s",
+       .description = "derivative filter coefficient, > 0"},
+      {.name = "initial", .default_value = "0", .description = "the integral term's initial value"},
   };
   for (ParamSpec& s : LimitParams()) info.params.push_back(s);
   info.params.push_back(SampleTimeParam());

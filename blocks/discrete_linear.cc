@@ -12,6 +12,7 @@
 
 #include <Eigen/Dense>
 
+#include "blocks/kit.h"
 #include "blocks/linear_realization.h"
 #include "engine/block.h"
 #include "engine/block_registry.h"
@@ -70,7 +71,10 @@ class DiscreteLinearBlock : public Block {
 };
 
 ParamSpec SampleTimeParam() {
-  return {"sample_time", ParamKind::kScalar, "", true, "s", "the sampling period, > 0"};
+  return {.name = "sample_time",
+          .required = true,
+          .unit = "s",
+          .description = "the sampling period, > 0"};
 }
 
 std::unique_ptr<Block> MakeDiscreteStateSpace(const BlockParams& p) {
@@ -94,11 +98,26 @@ BlockTypeInfo DiscreteStateSpaceInfo() {
       "held between hits. Shapes as StateSpace: A n x n, B n x m, C p x n, D p x m (D: 0 means "
       "zeros). The input is direct feedthrough when D has a nonzero entry. `initial` is x(0).";
   info.params = {
-      {"A", ParamKind::kMatrix, "", true, "", "state matrix, n x n"},
-      {"B", ParamKind::kMatrix, "", true, "", "input matrix, n x m"},
-      {"C", ParamKind::kMatrix, "", true, "", "output matrix, p x n"},
-      {"D", ParamKind::kMatrix, "", true, "", "feedthrough matrix, p x m"},
-      {"initial", ParamKind::kNumeric, "0", false, "", "x(0): n values, or a scalar for all"},
+      {.name = "A",
+       .kind = ParamKind::kMatrix,
+       .required = true,
+       .description = "state matrix, n x n"},
+      {.name = "B",
+       .kind = ParamKind::kMatrix,
+       .required = true,
+       .description = "input matrix, n x m"},
+      {.name = "C",
+       .kind = ParamKind::kMatrix,
+       .required = true,
+       .description = "output matrix, p x n"},
+      {.name = "D",
+       .kind = ParamKind::kMatrix,
+       .required = true,
+       .description = "feedthrough matrix, p x m"},
+      {.name = "initial",
+       .kind = ParamKind::kNumeric,
+       .default_value = "0",
+       .description = "x(0): n values, or a scalar for all"},
       SampleTimeParam(),
   };
   info.inputs = {{"in", "m (columns of B)", "when D != 0", "u"}};
@@ -118,9 +137,15 @@ BlockTypeInfo DiscreteTransferFcnInfo() {
       "feedthrough only when deg num = deg den. Realised like TransferFcn (controllable "
       "canonical form, balanced).";
   info.params = {
-      {"num", ParamKind::kVector, "", true, "", "numerator coefficients, descending powers of z"},
-      {"den", ParamKind::kVector, "", true, "",
-       "denominator coefficients, descending powers of z; the first must not be zero"},
+      {.name = "num",
+       .kind = ParamKind::kVector,
+       .required = true,
+       .description = "numerator coefficients, descending powers of z"},
+      {.name = "den",
+       .kind = ParamKind::kVector,
+       .required = true,
+       .description =
+           "denominator coefficients, descending powers of z; the first must not be zero"},
       SampleTimeParam(),
   };
   info.inputs = {{"in", "1", "when deg num = deg den", "u"}};

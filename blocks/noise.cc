@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "blocks/kit.h"
 #include "engine/block.h"
 #include "engine/block_registry.h"
 #include "engine/params.h"
@@ -87,10 +88,17 @@ class HeldDraws : public Block {
 
 // The parameters every random source takes, after its own.
 std::vector<ParamSpec> WithDrawParams(std::vector<ParamSpec> own) {
-  own.push_back({"seed", ParamKind::kScalar, "0", false, "",
-                 "seed of the generator, a non-negative whole number"});
-  own.push_back({"sample_time", ParamKind::kScalar, "0.1", false, "s", "time between draws"});
-  own.push_back({"width", ParamKind::kInteger, "1", false, "", "independent draws per hit"});
+  own.push_back({.name = "seed",
+                 .default_value = "0",
+                 .description = "seed of the generator, a non-negative whole number"});
+  own.push_back({.name = "sample_time",
+                 .default_value = "0.1",
+                 .unit = "s",
+                 .description = "time between draws"});
+  own.push_back({.name = "width",
+                 .kind = ParamKind::kInteger,
+                 .default_value = "1",
+                 .description = "independent draws per hit"});
   return own;
 }
 
@@ -114,8 +122,12 @@ BlockTypeInfo UniformNoiseInfo() {
       "The sequence is the same on every platform: std::mt19937_64 seeded with `seed`, each "
       "draw minimum + (maximum - minimum) * (b >> 11) * 2^-53 from one 64-bit output b, `width` "
       "draws per hit, element 1 first.",
-      {{"minimum", ParamKind::kScalar, "-1", false, "", "lower end of the range (included)"},
-       {"maximum", ParamKind::kScalar, "1", false, "", "upper end of the range (excluded)"}},
+      {{.name = "minimum",
+        .default_value = "-1",
+        .description = "lower end of the range (included)"},
+       {.name = "maximum",
+        .default_value = "1",
+        .description = "upper end of the range (excluded)"}},
       "the held draws", [](const BlockParams& p) -> std::unique_ptr<Block> {
         const double lo = FiniteParam(p, "minimum"), hi = FiniteParam(p, "maximum");
         if (lo > hi)
@@ -136,8 +148,8 @@ BlockTypeInfo GaussianNoiseInfo() {
       "std::mt19937_64 seeded with `seed`; each normal takes two uniforms u1 then u2, each "
       "(b >> 11) * 2^-53 from one 64-bit output b, and gives sqrt(-2 ln(1 - u1)) cos(2 pi u2); "
       "`width` normals per hit, element 1 first.",
-      {{"mean", ParamKind::kScalar, "0", false, "", "mean of the draws"},
-       {"variance", ParamKind::kScalar, "1", false, "", "variance of the draws, >= 0"}},
+      {{.name = "mean", .default_value = "0", .description = "mean of the draws"},
+       {.name = "variance", .default_value = "1", .description = "variance of the draws, >= 0"}},
       "the held draws", [](const BlockParams& p) -> std::unique_ptr<Block> {
         const double mean = FiniteParam(p, "mean");
         const double sigma = std::sqrt(NonNegativeParam(p, "variance"));
@@ -153,8 +165,9 @@ BlockTypeInfo BandLimitedWhiteNoiseInfo() {
       "GaussianNoise) at every sample hit k*sample_time, held in between: Simulink's "
       "Band-Limited White Noise, whose held samples have the power spectral density "
       "noise_power at frequencies well below 1/sample_time.",
-      {{"noise_power", ParamKind::kScalar, "0.1", false, "",
-        "height of the power spectral density, >= 0"}},
+      {{.name = "noise_power",
+        .default_value = "0.1",
+        .description = "height of the power spectral density, >= 0"}},
       "the held draws", [](const BlockParams& p) -> std::unique_ptr<Block> {
         const double power = NonNegativeParam(p, "noise_power");
         const SampleTime st = SampleTime::Discrete(p.Scalar("sample_time"), 0, "sample_time");

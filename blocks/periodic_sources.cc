@@ -11,6 +11,7 @@
 #include <numbers>
 #include <string>
 
+#include "blocks/kit.h"
 #include "engine/block.h"
 #include "engine/block_registry.h"
 #include "engine/params.h"
@@ -110,22 +111,26 @@ class PulseGenerator : public EdgeCountingSource {
 };
 
 BlockTypeInfo PulseGeneratorInfo() {
-  BlockTypeInfo info;
-  info.name = "PulseGenerator";
-  info.family = "Sources";
-  info.description =
-      "`amplitude` during [delay + k period, delay + k period + duty period), else 0 (and 0 "
-      "before `delay`), as Simulink's time-based Pulse Generator; `duty` is a fraction of the "
-      "period (not a percentage). Both edges are time events: every solver lands on them.";
-  info.params = {
-      {"amplitude", ParamKind::kScalar, "1", false, "", "the pulse's height"},
-      {"period", ParamKind::kScalar, "1", false, "s", "time from one rise to the next, > 0"},
-      {"duty", ParamKind::kScalar, "0.5", false, "", "pulse width as a fraction of the period"},
-      {"delay", ParamKind::kScalar, "0", false, "s", "instant of the first rise, >= 0"},
-  };
-  info.outputs = {{"out", "1", "", "the pulse train"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<PulseGenerator>(p); };
-  return info;
+  return kit::Describe<PulseGenerator>(
+      {.name = "PulseGenerator",
+       .family = "Sources",
+       .description =
+           "`amplitude` during [delay + k period, delay + k period + duty period), else 0 (and 0 "
+           "before `delay`), as Simulink's time-based Pulse Generator; `duty` is a fraction of the "
+           "period (not a percentage). Both edges are time events: every solver lands on them.",
+       .params = {{.name = "amplitude", .default_value = "1", .description = "the pulse's height"},
+                  {.name = "period",
+                   .default_value = "1",
+                   .unit = "s",
+                   .description = "time from one rise to the next, > 0"},
+                  {.name = "duty",
+                   .default_value = "0.5",
+                   .description = "pulse width as a fraction of the period"},
+                  {.name = "delay",
+                   .default_value = "0",
+                   .unit = "s",
+                   .description = "instant of the first rise, >= 0"}},
+       .outputs = {{.name = "out", .width = "1", .description = "the pulse train"}}});
 }
 
 // ---- SignalGenerator ----
@@ -197,23 +202,24 @@ class SignalGenerator : public EdgeCountingSource {
 };
 
 BlockTypeInfo SignalGeneratorInfo() {
-  BlockTypeInfo info;
-  info.name = "SignalGenerator";
-  info.family = "Sources";
-  info.description =
-      "sine: amplitude sin(frequency t). square: +amplitude from each rising zero of "
-      "sin(frequency t) (t = 0 included), -amplitude from each falling one. sawtooth: "
-      "amplitude (2 frac(frequency t / 2 pi) - 1). Every discontinuity is a time event; the "
-      "sine bounds the variable-step solvers' step to a quarter period, as Sine does.";
-  info.params = {
-      {"waveform", ParamKind::kText, "sine", false, "", "sine | square | sawtooth"},
-      {"amplitude", ParamKind::kScalar, "1", false, "", "peak value"},
-      {"frequency", ParamKind::kScalar, "1", false, "rad/s",
-       "angular frequency (> 0 for square and sawtooth)"},
-  };
-  info.outputs = {{"out", "1", "", "the waveform"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<SignalGenerator>(p); };
-  return info;
+  return kit::Describe<SignalGenerator>(
+      {.name = "SignalGenerator",
+       .family = "Sources",
+       .description =
+           "sine: amplitude sin(frequency t). square: +amplitude from each rising zero of "
+           "sin(frequency t) (t = 0 included), -amplitude from each falling one. sawtooth: "
+           "amplitude (2 frac(frequency t / 2 pi) - 1). Every discontinuity is a time event; the "
+           "sine bounds the variable-step solvers' step to a quarter period, as Sine does.",
+       .params = {{.name = "waveform",
+                   .kind = ParamKind::kText,
+                   .default_value = "sine",
+                   .description = "sine | square | sawtooth"},
+                  {.name = "amplitude", .default_value = "1", .description = "peak value"},
+                  {.name = "frequency",
+                   .default_value = "1",
+                   .unit = "rad/s",
+                   .description = "angular frequency (> 0 for square and sawtooth)"}},
+       .outputs = {{.name = "out", .width = "1", .description = "the waveform"}}});
 }
 
 // ---- Chirp ----
@@ -245,23 +251,28 @@ class Chirp : public Block {
 };
 
 BlockTypeInfo ChirpInfo() {
-  BlockTypeInfo info;
-  info.name = "Chirp";
-  info.family = "Sources";
-  info.description =
-      "sin(2 pi (f0 + (f1 - f0) t / (2 target_time)) t), as Simulink's Chirp Signal: the "
-      "instantaneous frequency sweeps linearly from initial_frequency at t = 0 to "
-      "target_frequency at t = target_time (and on at the same rate after it). Frequencies in "
-      "Hz. The variable-step solvers' step is bounded by a quarter of the shortest period "
-      "reached by t = 2 target_time.";
-  info.params = {
-      {"initial_frequency", ParamKind::kScalar, "0.1", false, "Hz", "frequency at t = 0"},
-      {"target_time", ParamKind::kScalar, "100", false, "s", "when target_frequency is reached"},
-      {"target_frequency", ParamKind::kScalar, "1", false, "Hz", "frequency at target_time"},
-  };
-  info.outputs = {{"out", "1", "", "the swept sine"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<Chirp>(p); };
-  return info;
+  return kit::Describe<Chirp>(
+      {.name = "Chirp",
+       .family = "Sources",
+       .description =
+           "sin(2 pi (f0 + (f1 - f0) t / (2 target_time)) t), as Simulink's Chirp Signal: the "
+           "instantaneous frequency sweeps linearly from initial_frequency at t = 0 to "
+           "target_frequency at t = target_time (and on at the same rate after it). Frequencies in "
+           "Hz. The variable-step solvers' step is bounded by a quarter of the shortest period "
+           "reached by t = 2 target_time.",
+       .params = {{.name = "initial_frequency",
+                   .default_value = "0.1",
+                   .unit = "Hz",
+                   .description = "frequency at t = 0"},
+                  {.name = "target_time",
+                   .default_value = "100",
+                   .unit = "s",
+                   .description = "when target_frequency is reached"},
+                  {.name = "target_frequency",
+                   .default_value = "1",
+                   .unit = "Hz",
+                   .description = "frequency at target_time"}},
+       .outputs = {{.name = "out", .width = "1", .description = "the swept sine"}}});
 }
 
 }  // namespace
