@@ -173,7 +173,7 @@ class Memory : public Block {
     }
   }
 
-  void Setup() override { held_.assign(ResolvedWidth(*this, "Memory"), 0.0); }
+  void Setup() override { held_.assign(kit::ResolvedWidth(*this), 0.0); }
 
   void Start(Context& /*ctx*/) override {
     for (size_t i = 0; i < held_.size(); ++i)

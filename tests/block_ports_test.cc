@@ -34,6 +34,10 @@ const std::map<std::string, std::vector<std::string>>& Examples() {
       {"Lookup1D", {"breakpoints: [0, 1], table: [0, 2]"}},
       {"Lookup2D",
        {"row_breakpoints: [0, 1], column_breakpoints: [0, 1], table: [[0, 1], [2, 3]]"}},
+      {"DiscreteTransferFcn", {"num: [1], den: [1, -0.5], sample_time: 0.1"}},
+      {"DiscreteStateSpace", {"A: 0.5, B: 1, C: 1, D: 0, sample_time: 0.1"}},
+      {"DiscreteIntegrator", {"sample_time: 0.1"}},
+      {"DiscretePID", {"sample_time: 0.1"}},
       {"LogicalOperator", {"", "operator: NOT, inputs: 1", "operator: XOR, inputs: 3"}},
       {"MinMax", {"", "inputs: 3"}},
   };
