@@ -34,6 +34,7 @@ const std::map<std::string, std::vector<std::string>>& Examples() {
       {"Lookup1D", {"breakpoints: [0, 1], table: [0, 2]"}},
       {"Lookup2D",
        {"row_breakpoints: [0, 1], column_breakpoints: [0, 1], table: [[0, 1], [2, 3]]"}},
+      {"Integrator", {"", "reset: rising, external_initial: true, state_port: true"}},
       {"DiscreteTransferFcn", {"num: [1], den: [1, -0.5], sample_time: 0.1"}},
       {"DiscreteStateSpace", {"A: 0.5, B: 1, C: 1, D: 0, sample_time: 0.1"}},
       {"DiscreteIntegrator", {"sample_time: 0.1"}},
