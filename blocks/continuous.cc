@@ -812,8 +812,14 @@ class Pid : public Block {
   double crossed_at_ = std::nan("");  // time of the last located crossing
 };
 
+// PID: the one-degree-of-freedom form of the block above.
+class OneDofPid : public Pid {
+ public:
+  explicit OneDofPid(const BlockParams& p) : Pid(p, /*two_dof=*/false) {}
+};
+
 BlockTypeInfo PidInfo() {
-  return kit::Describe<Pid>(
+  return kit::Describe<OneDofPid>(
       {.name = "PID",
        .family = "Continuous",
        .description =
