@@ -220,6 +220,7 @@ class Flattener {
       return InstantiateSubsystem(file, entry, params, ws, deeper, full_name, depth);
 
     BlockParams bp(full_name, &ws);
+    bp.set_diagram_path(file.path);
     for (const ParamSpec& spec : info->params) EvaluateParam(spec, params, entry, ws, &bp);
     FlatBlock fb;
     fb.name = full_name;

@@ -51,6 +51,10 @@ class BlockParams {
       : block_name_(std::move(block_name)), workspace_(workspace) {}
 
   const std::string& block_name() const { return block_name_; }
+  // The diagram file that holds the block: a block's own data files (FromFile's CSV) are
+  // relative to it, as a Subsystem's `file` is.
+  const std::string& diagram_path() const { return diagram_path_; }
+  void set_diagram_path(std::string path) { diagram_path_ = std::move(path); }
   // The workspace of the diagram file that holds the block (Fcn evaluates names in it). It lives
   // only while the block is being constructed: copy what you need, keep no pointer.
   const Workspace& workspace() const { return *workspace_; }
@@ -81,6 +85,7 @@ class BlockParams {
   [[noreturn]] void Missing(const std::string& name) const;
 
   std::string block_name_;
+  std::string diagram_path_;
   const Workspace* workspace_ = nullptr;
   std::map<std::string, Value> numeric_;
   std::map<std::string, std::string> text_;
