@@ -110,10 +110,38 @@ if(WIRESIM_BUILD_TESTS)
   gtest_discover_tests(wiresim_tests DISCOVERY_TIMEOUT 60)
 endif()
 
-# Python-side checks use Debian's interpreter, which sees Debian's python3-* packages.
+# Python: Debian's interpreter, which sees Debian's python3-* packages (numpy, pytest, ...),
+# for the bindings and for the Python-side checks.
+find_program(WIRESIM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(WIRESIM_PYTHON3 NAMES python3)
+
+# The Python bindings (python/), built when pybind11-dev and python3-dev are installed:
+# build/python/wiresim is the package (PYTHONPATH=build/python; docs/python.md).
+option(WIRESIM_PYTHON "Build the Python bindings when pybind11 is found" ON)
+if(WIRESIM_PYTHON)
+  set(PYTHON_EXECUTABLE ${WIRESIM_PYTHON3})
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(WIRESIM_PYTHON AND pybind11_FOUND)
+  # The engine's static libraries go into a shared module: position-independent code.
+  set_target_properties(wiresim_engine wiresim_blocks wiresim_analysis PROPERTIES
+                        POSITION_INDEPENDENT_CODE ON)
+  pybind11_add_module(_wiresim python/wiresim_module.cc python/scope_memory.cc)
+  target_link_libraries(_wiresim PRIVATE wiresim_blocks wiresim_engine wiresim_analysis)
+  set_target_properties(_wiresim PROPERTIES LIBRARY_OUTPUT_DIRECTORY
+                        ${CMAKE_CURRENT_BINARY_DIR}/python/wiresim)
+  configure_file(python/wiresim/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/python/wiresim/__init__.py
+                 COPYONLY)
+  if(WIRESIM_BUILD_TESTS)
+    add_test(NAME Python.Pytest
+             COMMAND ${WIRESIM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/tests/run_pytest.py
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/tests)
+    set_tests_properties(Python.Pytest PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}/python;WIRESIM_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR};WIRESIM_BINARY=$<TARGET_FILE:wiresim>")
+  endif()
+endif()
+
 if(WIRESIM_BUILD_TESTS)
-  find_program(WIRESIM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-  find_program(WIRESIM_PYTHON3 NAMES python3)
   add_test(NAME SchemaValidation.RepositoryFilesAndWrongOnes
            COMMAND ${WIRESIM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/tests/schema_validation.py
                    ${CMAKE_CURRENT_SOURCE_DIR})
