@@ -4,6 +4,11 @@
 #include <limits>
 #include <stdexcept>
 
+#include <sunlinsol/sunlinsol_band.h>
+#include <sunmatrix/sunmatrix_band.h>
+
+#include "engine/jacobian_structure.h"
+
 namespace wiresim {
 
 namespace {
@@ -17,22 +22,7 @@ void Check(int flag, const char* what) {
 CvodeIntegrator::CvodeIntegrator(int num_states, int num_roots, const SimulationSettings& s,
                                  RhsFunction f, RootFunction g)
     : n_(num_states), nroots_(num_roots), f_(std::move(f)), g_(std::move(g)) {
-  // The Newton iteration's dense n x n matrix: 100,000 states asked for 80 GB, and SUNDIALS
-  // crashed when the allocation failed. Beyond 5,000 states (200 MB), use a fixed-step solver.
-  constexpr int kMaxDenseStates = 5000;
-  if (n_ > kMaxDenseStates)
-    throw std::runtime_error(std::to_string(n_) +
-                             " states are too many for bdf and adams (at "
-                             "most " +
-                             std::to_string(kMaxDenseStates) +
-                             ": their dense Jacobian would need " +
-                             std::to_string(static_cast<long>(8.0 * n_ * n_ / 1e6)) +
-                             " MB); choose solver rk4 or euler");
-  if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
-  y_ = N_VNew_Serial(n_, ctx_);
-  tmp_ = N_VNew_Serial(n_, ctx_);
-  a_ = SUNDenseMatrix(n_, n_, ctx_);
-  ls_ = SUNLinSol_Dense(y_, a_, ctx_);
+  MakeLinearSolver(s);
   mem_ = CVodeCreate(s.solver == SolverKind::kAdams ? CV_ADAMS : CV_BDF, ctx_);
   if (!y_ || !tmp_ || !a_ || !ls_ || !mem_) throw std::runtime_error("CVODE: out of memory");
   N_VConst(0.0, y_);
@@ -53,6 +43,43 @@ CvodeIntegrator::CvodeIntegrator(int num_states, int num_roots, const Simulation
     // A root found right after a restart is a real crossing, not noise.
     Check(CVodeSetNoInactiveRootWarn(mem_), "CVodeSetNoInactiveRootWarn");
   }
+}
+
+// Dense, or band with the bandwidths of the diagram's structure (engine/jacobian_structure.h):
+// CVODE's band difference-quotient Jacobian then costs ml + mu + 1 right-hand sides, not n.
+// The checks come before anything is allocated: a throwing constructor runs no destructor.
+void CvodeIntegrator::MakeLinearSolver(const SimulationSettings& s) {
+  if (ResolveLinearSolver(s, n_) == LinearSolverKind::kBand) {
+    if (s.jacobian_lower < 0 || s.jacobian_upper < 0)
+      throw std::runtime_error(
+          "linear_solver band needs the Jacobian's structure, which an algebraic loop hides; "
+          "use dense");
+    MakeContextAndVectors();
+    a_ = y_ ? SUNBandMatrix(n_, s.jacobian_upper, s.jacobian_lower, ctx_) : nullptr;
+    ls_ = a_ ? SUNLinSol_Band(y_, a_, ctx_) : nullptr;
+    return;
+  }
+  // The Newton iteration's dense n x n matrix: 100,000 states asked for 80 GB, and SUNDIALS
+  // crashed when the allocation failed. Beyond 5,000 states (200 MB) the structure must allow
+  // a band solver, or a fixed-step solver is needed.
+  constexpr int kMaxDenseStates = 5000;
+  if (n_ > kMaxDenseStates)
+    throw std::runtime_error(std::to_string(n_) +
+                             " states are too many for bdf and adams "
+                             "with the dense linear solver (at most " +
+                             std::to_string(kMaxDenseStates) + ": the Jacobian would need " +
+                             std::to_string(static_cast<long>(8.0 * n_ * n_ / 1e6)) +
+                             " MB) and the diagram's structure gives no narrow band; choose "
+                             "solver rk4 or euler");
+  MakeContextAndVectors();
+  a_ = y_ ? SUNDenseMatrix(n_, n_, ctx_) : nullptr;
+  ls_ = a_ ? SUNLinSol_Dense(y_, a_, ctx_) : nullptr;
+}
+
+void CvodeIntegrator::MakeContextAndVectors() {
+  if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
+  y_ = N_VNew_Serial(n_, ctx_);
+  tmp_ = N_VNew_Serial(n_, ctx_);
 }
 
 CvodeIntegrator::~CvodeIntegrator() {

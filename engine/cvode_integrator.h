@@ -1,5 +1,5 @@
-// A thin RAII owner of one CVODE integrator: context, vector, dense matrix, linear solver and
-// the integrator memory are created together and freed together.
+// A thin RAII owner of one CVODE integrator: context, vector, dense or band matrix, linear solver
+// and the integrator memory are created together and freed together.
 #pragma once
 
 #include <functional>
@@ -48,6 +48,8 @@ class CvodeIntegrator {
   long rhs_evaluations() const { return rhs_total_ + Rhs(); }
 
  private:
+  void MakeLinearSolver(const SimulationSettings& s);
+  void MakeContextAndVectors();
   long Steps() const;
   long Rhs() const;
   static int RhsTrampoline(sunrealtype t, N_Vector y, N_Vector ydot, void* user);

@@ -117,6 +117,18 @@ SimulationSettings ReadSimulationSettings(const YNode* node, const Workspace& ws
         throw DiagramError(value.loc(),
                            "algebraic_loops must be 'solve' or 'error', not " + value.KindName());
       }
+    } else if (k == "linear_solver") {
+      const std::string v = value.is_scalar() ? value.scalar() : "";
+      if (v == "auto") {
+        s.linear_solver = LinearSolverKind::kAuto;
+      } else if (v == "dense") {
+        s.linear_solver = LinearSolverKind::kDense;
+      } else if (v == "band") {
+        s.linear_solver = LinearSolverKind::kBand;
+      } else {
+        throw DiagramError(value.loc(), "linear_solver must be 'auto', 'dense' or 'band', not " +
+                                            value.KindName());
+      }
     } else if (k == "max_consecutive_zero_crossings") {
       double n = positive(number());
       if (n != std::floor(n) || n > 1e9)
@@ -127,7 +139,7 @@ SimulationSettings ReadSimulationSettings(const YNode* node, const Workspace& ws
                          "unknown key '" + k +
                              "' in 'simulation' (known: start_time, stop_time, "
                              "solver, rel_tol, abs_tol, max_step, step, output_interval, "
-                             "algebraic_loops, max_consecutive_zero_crossings)");
+                             "algebraic_loops, max_consecutive_zero_crossings, linear_solver)");
     }
   }
   return s;

@@ -13,6 +13,8 @@ class YNode;
 
 enum class SolverKind { kBdf, kAdams, kRk4, kEuler };
 enum class LoopPolicy { kSolve, kError };
+// The Newton iteration's linear solver under bdf and adams (engine/jacobian_structure.h).
+enum class LinearSolverKind { kAuto, kDense, kBand };
 
 struct SimulationSettings {
   double start_time = 0;
@@ -28,6 +30,10 @@ struct SimulationSettings {
   double output_interval = 0.01;
   LoopPolicy algebraic_loops = LoopPolicy::kSolve;
   int max_consecutive_zero_crossings = 1000;
+  LinearSolverKind linear_solver = LinearSolverKind::kAuto;
+  // The Jacobian's lower and upper bandwidths from the diagram's structure, filled in by
+  // WithJacobianStructure (engine/jacobian_structure.h) before the run; -1: not known.
+  int jacobian_lower = -1, jacobian_upper = -1;
   SourceLoc loc;  // of the simulation mapping, for errors about the settings as a whole
 
   bool variable_step() const { return solver == SolverKind::kBdf || solver == SolverKind::kAdams; }

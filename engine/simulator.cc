@@ -10,6 +10,7 @@
 #include <exception>
 
 #include "engine/crossing_locator.h"
+#include "engine/jacobian_structure.h"
 #include "engine/output_grid.h"
 #include "engine/sample_clock.h"
 #include "engine/stepper.h"
@@ -139,9 +140,9 @@ class Simulator::Impl {
     ev_.Start(t0, x_);
     ev_.run().x = x_.data();
     clock_.Start(t0);
-    stepper_ = MakeStepper(s_, n_, max_step_, [this](double t, const double* x, double* xdot) {
-      Derivatives(t, x, xdot);
-    });
+    stepper_ =
+        MakeStepper(WithJacobianStructure(s_, cd_), n_, max_step_,
+                    [this](double t, const double* x, double* xdot) { Derivatives(t, x, xdot); });
     stepper_->Reset(t0, x_.data());
     ev_.run().dense_output = stepper_.get();
     ProcessEvent(t0);
