@@ -151,6 +151,9 @@ Json SimulationSchema() {
   p["output_interval"] = {{"description", "spacing of the Scope rows (default 0.01)"},
                           {"$ref", "#/$defs/scalar"}};
   p["algebraic_loops"] = {{"description", "solve (Newton) or error"}, {"enum", {"solve", "error"}}};
+  p["linear_solver"] = {
+      {"description", "Newton's linear solver under bdf and adams (default auto)"},
+      {"enum", {"auto", "dense", "band"}}};
   p["max_consecutive_zero_crossings"] = {
       {"description", "zero crossings in a row with no time between that fail the run"},
       {"$ref", "#/$defs/integer"}};
