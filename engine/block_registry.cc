@@ -4,6 +4,8 @@
 #include <cctype>
 #include <stdexcept>
 
+#include "engine/structural_blocks.h"
+
 namespace wiresim {
 
 const ParamSpec* BlockTypeInfo::FindParam(const std::string& param) const {
@@ -13,7 +15,16 @@ const ParamSpec* BlockTypeInfo::FindParam(const std::string& param) const {
 }
 
 BlockRegistry& BlockRegistry::Global() {
-  static BlockRegistry registry;
+  // Built once, by whichever static initializer (or thread) asks first: C++ initializes a
+  // function-local static exactly once and makes the others wait. The structural types are
+  // part of the language and are registered here, with the registry itself. (They used to be
+  // registered lazily by the flattener's constructor: 8 threads compiling at once raced on the
+  // map, a write against lookups, and ThreadSanitizer saw it.)
+  static BlockRegistry registry = [] {
+    BlockRegistry r;
+    for (BlockTypeInfo& info : StructuralBlockTypes()) r.Register(std::move(info));
+    return r;
+  }();
   return registry;
 }
 

@@ -3,6 +3,10 @@
 //   WIRESIM_REGISTER_BLOCK(GainInfo);   // GainInfo() returns a BlockTypeInfo
 //
 // The engine looks types up by the name a diagram writes; it knows none of them itself.
+//
+// Threads: every type is registered during static initialization, before main (the macro
+// below; the structural types with the registry itself), and the registry is read-only after
+// that, so any number of threads may compile diagrams at once. Register is not for later use.
 #pragma once
 
 #include <functional>

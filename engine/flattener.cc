@@ -68,9 +68,7 @@ std::string Trim(const std::string& s) {
 
 class Flattener {
  public:
-  Flattener(FlatDiagram* out, const CompileOptions& options) : out_(out), options_(options) {
-    RegisterStructuralBlocks();
-  }
+  Flattener(FlatDiagram* out, const CompileOptions& options) : out_(out), options_(options) {}
 
   // The top-level file is open too: a subsystem naming it is a cycle.
   void OpenRoot(const std::string& canonical) { include_stack_.push_back(canonical); }
@@ -112,7 +110,8 @@ class Flattener {
     for (const auto& [name, list] : overrides.blocks)
       for (const BlockOverride& o : list)
         if (!o.used)
-          throw DiagramError(o.loc, "--set: '" + file.path + "' has no block '" + name + "'");
+          throw DiagramError(o.loc,
+                             "--set: '" + file.path + "' has no block '" + prefix + name + "'");
 
     for (const ConnectionEntry& c : file.connections) AddConnection(c, local, prefix);
     return ports;
@@ -184,12 +183,20 @@ class Flattener {
   LocalEntity InstantiateBlock(const DiagramFile& file, const BlockEntry& entry,
                                const std::string& prefix, const Workspace& ws,
                                const std::vector<BlockOverride>& sets, int depth) {
+    // Every message names the block by its flattened name, "mid.leaf.gain", as the CSVs do.
+    const std::string full_name = prefix + entry.name;
+    if (++instantiated_ > options_.max_blocks)
+      throw DiagramError(entry.loc, "block '" + full_name +
+                                        "': the diagram flattens to more than " +
+                                        std::to_string(options_.max_blocks) +
+                                        " blocks (subsystems included); is a subsystem file used "
+                                        "several times at every level of a deep nesting?");
     const BlockRegistry& registry = BlockRegistry::Global();
     const BlockTypeInfo* info = registry.Find(entry.type);
     if (info == nullptr) {
       std::string near = registry.Nearest(entry.type);
       throw DiagramError(entry.type_loc,
-                         "block '" + entry.name + "': unknown block type '" + entry.type + "'" +
+                         "block '" + full_name + "': unknown block type '" + entry.type + "'" +
                              (near.empty() ? "" : "; did you mean '" + near + "'?") +
                              " (`wiresim blocks` lists them)");
     }
@@ -198,29 +205,29 @@ class Flattener {
     for (size_t i = 0; i < entry.node->size(); ++i) {
       const YNode& key = entry.node->keys()[i];
       if (key.scalar() == "type") continue;
-      CheckParamName(*info, entry, key.scalar(), key.loc());
+      CheckParamName(*info, full_name, key.scalar(), key.loc());
       params.Insert(key, entry.node->items()[i]);
     }
     std::vector<BlockOverride> deeper;
     for (const BlockOverride& o : sets) {
       const bool own_param = info->FindParam(o.path) != nullptr;
       if (o.path.find('.') == std::string::npos && (own_param || entry.type != kSubsystemType)) {
-        CheckParamName(*info, entry, o.path, o.loc);
+        CheckParamName(*info, full_name, o.path, o.loc);
         params.Set(YNode::Scalar(o.path, false, o.loc), o.value);
       } else if (entry.type == kSubsystemType) {
         deeper.push_back(o);
       } else {
-        throw DiagramError(o.loc, "--set: block '" + entry.name + "' is a " + entry.type +
+        throw DiagramError(o.loc, "--set: block '" + full_name + "' is a " + entry.type +
                                       ", not a Subsystem, so '" + o.path + "' names nothing");
       }
     }
 
-    const std::string full_name = prefix + entry.name;
     if (entry.type == kSubsystemType)
       return InstantiateSubsystem(file, entry, params, ws, deeper, full_name, depth);
 
     BlockParams bp(full_name, &ws);
-    for (const ParamSpec& spec : info->params) EvaluateParam(spec, params, entry, ws, &bp);
+    for (const ParamSpec& spec : info->params)
+      EvaluateParam(spec, params, entry, full_name, ws, &bp);
     FlatBlock fb;
     fb.name = full_name;
     fb.type = entry.type;
@@ -293,32 +300,32 @@ class Flattener {
     return entity;
   }
 
-  static void CheckParamName(const BlockTypeInfo& info, const BlockEntry& entry,
+  static void CheckParamName(const BlockTypeInfo& info, const std::string& full_name,
                              const std::string& name, const SourceLoc& loc) {
     if (info.FindParam(name) != nullptr) return;
     std::vector<std::string> known;
     for (const ParamSpec& p : info.params) known.push_back(p.name);
     throw DiagramError(
         loc,
-        "block '" + entry.name + "': unknown parameter '" + name + "' for " + info.name +
+        "block '" + full_name + "': unknown parameter '" + name + "' for " + info.name +
             (known.empty() ? " (it takes no parameters)" : " (known: " + JoinNames(known) + ")"));
   }
 
   void EvaluateParam(const ParamSpec& spec, const YNode& params, const BlockEntry& entry,
-                     const Workspace& ws, BlockParams* bp) {
+                     const std::string& full_name, const Workspace& ws, BlockParams* bp) {
     const YNode* node = params.Find(spec.name);
     YNode default_node;
     if (node != nullptr) {
       bp->MarkSet(spec.name);
     } else {
       if (spec.required)
-        throw DiagramError(entry.loc, "block '" + entry.name + "' (" + entry.type +
+        throw DiagramError(entry.loc, "block '" + full_name + "' (" + entry.type +
                                           "): missing required parameter '" + spec.name + "'");
       if (spec.default_value.empty()) return;  // optional, no default: the block checks IsSet
       default_node = ParseYaml(spec.default_value, "<default of " + spec.name + ">");
       node = &default_node;
     }
-    const std::string what = "block '" + entry.name + "': parameter '" + spec.name + "'";
+    const std::string what = "block '" + full_name + "': parameter '" + spec.name + "'";
     switch (spec.kind) {
       case ParamKind::kScalar:
       case ParamKind::kInteger:
@@ -526,6 +533,7 @@ class Flattener {
   FlatDiagram* out_;
   const CompileOptions& options_;
   std::vector<std::shared_ptr<const DiagramFile>> files_;
+  long instantiated_ = 0;  // blocks so far, against options_.max_blocks
   std::vector<std::unique_ptr<Workspace>> workspaces_;
   std::vector<std::string> include_stack_;
 };

@@ -101,12 +101,12 @@ BlockTypeInfo OutportInfo() {
 
 }  // namespace
 
-void RegisterStructuralBlocks() {
-  BlockRegistry& r = BlockRegistry::Global();
-  if (r.Find(kSubsystemType) != nullptr) return;
-  r.Register(SubsystemInfo());
-  r.Register(InportInfo());
-  r.Register(OutportInfo());
+std::vector<BlockTypeInfo> StructuralBlockTypes() {
+  std::vector<BlockTypeInfo> types;
+  types.push_back(SubsystemInfo());
+  types.push_back(InportInfo());
+  types.push_back(OutportInfo());
+  return types;
 }
 
 }  // namespace wiresim

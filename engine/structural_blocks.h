@@ -3,13 +3,17 @@
 // Outport stay as pass-throughs that mark a subsystem's boundary and a diagram's root ports).
 #pragma once
 
+#include <vector>
+
+#include "engine/block_registry.h"
+
 namespace wiresim {
 
 inline constexpr const char* kSubsystemType = "Subsystem";
 inline constexpr const char* kInportType = "Inport";
 inline constexpr const char* kOutportType = "Outport";
 
-// Registers the three types (idempotent); the compiler calls it before looking types up.
-void RegisterStructuralBlocks();
+// The three types' catalogue entries; BlockRegistry::Global() registers them when it is built.
+std::vector<BlockTypeInfo> StructuralBlockTypes();
 
 }  // namespace wiresim

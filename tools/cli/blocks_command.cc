@@ -98,7 +98,6 @@ void PrintDetail(const BlockTypeInfo& info) {
 }  // namespace
 
 int Blocks(const std::string& type, bool markdown) {
-  RegisterStructuralBlocks();
   const BlockRegistry& registry = BlockRegistry::Global();
   if (markdown) {
     std::cout << "# Block reference\n\n"
