@@ -1,5 +1,6 @@
 #include "engine/evaluator.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/value.h"
@@ -11,6 +12,7 @@ Evaluator::Evaluator(CompiledDiagram& cd) : cd_(cd) {
   run_.rate_hit.assign(cd.rates.size(), 0);
   const auto& blocks = cd.flat.blocks;
   contexts_.resize(blocks.size());
+  PlanSelfFedCopies();
   for (size_t b = 0; b < blocks.size(); ++b) {
     const CompiledBlock& info = cd.info[b];
     std::vector<const double*> in;
@@ -19,6 +21,7 @@ Evaluator::Evaluator(CompiledDiagram& cd) : cd_(cd) {
       in.push_back(s >= 0 ? signals_.data() + cd.signals[s].offset
                           : cd.defaults.data() + info.default_offsets[i]);
     }
+    for (const SelfFedCopy& copy : self_fed_[b]) in[copy.input] = self_fed_values_.data() + copy.to;
     std::vector<double*> out;
     std::vector<int> out_widths;
     for (int s : info.output_signals) {
@@ -34,6 +37,35 @@ Evaluator::Evaluator(CompiledDiagram& cd) : cd_(cd) {
     if (info.rate_index >= 0) discrete_blocks_.push_back(static_cast<int>(b));
   }
   loop_work_.resize(cd.loops.size());
+}
+
+// The aliasing rule: a block never reads a buffer it is writing. A direct-feedthrough input fed
+// by the block's own output would otherwise read, in the middle of CalcOutputs, the values it
+// has begun to overwrite (a Sum accumulating in place computed y = t - y as 0). Such an input
+// reads a private copy, refreshed just before the block computes. A feedthrough self-loop is
+// always an algebraic loop, so only the loop code refreshes copies; a non-feedthrough input is
+// never read by CalcOutputs and keeps reading the signal itself.
+void Evaluator::PlanSelfFedCopies() {
+  const auto& blocks = cd_.flat.blocks;
+  self_fed_.assign(blocks.size(), {});
+  int size = 0;
+  for (size_t b = 0; b < blocks.size(); ++b) {
+    const CompiledBlock& info = cd_.info[b];
+    for (size_t i = 0; i < info.input_signals.size(); ++i) {
+      int s = info.input_signals[i];
+      if (s < 0 || cd_.signals[s].block != static_cast<int>(b)) continue;
+      if (!blocks[b].block->inputs()[i].direct_feedthrough) continue;
+      self_fed_[b].push_back(
+          {static_cast<int>(i), cd_.signals[s].offset, size, info.input_widths[i]});
+      size += info.input_widths[i];
+    }
+  }
+  self_fed_values_.assign(size, 0.0);
+}
+
+void Evaluator::RefreshSelfFedInputs(int b) {
+  for (const SelfFedCopy& c : self_fed_[b])
+    std::copy_n(signals_.data() + c.from, c.width, self_fed_values_.data() + c.to);
 }
 
 void Evaluator::Start(double t0, std::vector<double>& x) {
@@ -193,10 +225,15 @@ void Evaluator::ScatterUnknowns(const AlgebraicLoop& loop, const Eigen::VectorXd
   }
 }
 
+void Evaluator::CalcLoopBlockOutputs(int b) {
+  RefreshSelfFedInputs(b);
+  cd_.flat.blocks[b].block->CalcOutputs(contexts_[b]);
+}
+
 void Evaluator::LoopResidual(const AlgebraicLoop& loop, const Eigen::VectorXd& z,
                              Eigen::VectorXd* r) {
   ScatterUnknowns(loop, z);
-  for (int b : loop.order) cd_.flat.blocks[b].block->CalcOutputs(contexts_[b]);
+  for (int b : loop.order) CalcLoopBlockOutputs(b);
   GatherUnknowns(loop, r);
   *r -= z;
 }
@@ -223,23 +260,35 @@ void Evaluator::SolveLoop(int loop_index, bool major, bool* modes_changed) {
   GatherUnknowns(loop, &w.z);  // warm start: the last solution
   if (major) {
     // Modes first, with the last solution; then solve with modes frozen.
-    for (int b : loop.order)
+    for (int b : loop.order) {
+      RefreshSelfFedInputs(b);
       if (cd_.flat.blocks[b].block->UpdateModes(contexts_[b])) *modes_changed = true;
+    }
   }
   // Newton's method with a finite-difference Jacobian, kept between calls while it converges
   // (a linear loop converges in one step and never needs a new one).
   const double tol = 1e-12;
   double previous_norm = kInfinity;
+  bool restarted = false;
   for (int iter = 0; iter < 100; ++iter) {
     LoopResidual(loop, w.z, &w.r);
     ++loop_iterations_;
     const double scale = 1.0 + w.z.lpNorm<Eigen::Infinity>();
     const double norm = w.r.lpNorm<Eigen::Infinity>();
-    if (!std::isfinite(norm)) break;
+    if (!std::isfinite(norm)) {
+      // A guess where the loop is undefined (y = c / y from the zero every signal starts at):
+      // start again, once, from ones, before declaring that the loop has no solution.
+      if (iter > 0 || restarted) break;
+      restarted = true;
+      w.z.setOnes();
+      w.have_jacobian = false;
+      previous_norm = kInfinity;
+      continue;
+    }
     if (norm <= tol * scale) {
       ScatterUnknowns(loop, w.z);
       // One last pass so every loop signal is consistent with the solution.
-      for (int b : loop.order) cd_.flat.blocks[b].block->CalcOutputs(contexts_[b]);
+      for (int b : loop.order) CalcLoopBlockOutputs(b);
       return;
     }
     // A kept Jacobian that no longer gives fast convergence is renewed at the current point.

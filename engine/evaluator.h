@@ -54,6 +54,16 @@ class Evaluator {
 
  private:
   void EvaluateBlock(int b, bool major, bool* modes_changed);
+  // The aliasing rule (evaluator.cc): self-fed feedthrough inputs read a copy.
+  struct SelfFedCopy {
+    int input;  // the block's input index
+    int from;   // offset of the feeding signal in signals_
+    int to;     // offset of the copy in self_fed_values_
+    int width;
+  };
+  void PlanSelfFedCopies();
+  void RefreshSelfFedInputs(int b);
+  void CalcLoopBlockOutputs(int b);  // refresh, then CalcOutputs
   void SolveLoop(int loop_index, bool major, bool* modes_changed);
 
   struct LoopWork {
@@ -72,6 +82,8 @@ class Evaluator {
   RunState run_;
   std::vector<double> signals_;
   std::vector<Context> contexts_;
+  std::vector<std::vector<SelfFedCopy>> self_fed_;  // per block, usually empty
+  std::vector<double> self_fed_values_;
   std::vector<LoopWork> loop_work_;
   std::vector<int> derivative_blocks_, zc_blocks_, discrete_blocks_;
   long loop_iterations_ = 0;
