@@ -2,14 +2,9 @@
 # Installs the Debian packages wiresim needs, if any is missing. Run as root (or with sudo).
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libmuparser-dev
-<<<<<<< HEAD
           libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
-          nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil)
+          nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil libssl-dev graphviz)
 packages+=(libsuitesparse-dev)  # KLU for the optimized CVODE (tools/build_sundials.sh)
-=======
-          libcli11-dev liblapack-dev libgtest-dev libbenchmark-dev gnuplot-nox
-          nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil libssl-dev)
->>>>>>> 3a1d968 (wiresim sweep: sweep files, run table, bit-exact draws, in-memory metrics, summary in run order, --jobs, --resume, --dry-run, --shard)
 # Only the test suite (tools/test.sh passes --test): a headless browser for the report page.
 [ "${1:-}" = "--test" ] && packages+=(chromium)
 missing=()
