@@ -82,6 +82,37 @@ void CheckUnconnected(FlatDiagram& d, const std::vector<std::vector<int>>& feed)
 
 // ---- widths ----
 
+// A block that finds its port widths inconsistent names one end; the conflict has two. Name
+// the wires that brought the widths in ('K.out' (width 3) -> 'x.in') and the widths the block
+// holds on its other ports, located at the first such wire.
+DiagramError BlockWidthConflict(const FlatDiagram& d, const std::vector<std::vector<int>>& feed,
+                                const std::vector<std::vector<int>>& out_w, size_t b,
+                                const std::string& what) {
+  const FlatBlock& fb = d.blocks[b];
+  std::string wires, own;
+  SourceLoc loc = fb.loc;
+  for (size_t i = 0; i < feed[b].size(); ++i) {
+    int e = feed[b][i];
+    if (e < 0) continue;
+    const FlatEdge& edge = d.edges[e];
+    const int width = out_w[edge.src_block][edge.src_port];
+    if (width == kInheritedWidth) continue;
+    if (wires.empty()) loc = edge.loc;
+    wires += std::string(wires.empty() ? "" : ", ") + "'" +
+             PortName(d, edge.src_block, edge.src_port, true) + "' (width " +
+             std::to_string(width) + ") -> '" + PortName(d, b, i, false) + "' at line " +
+             std::to_string(edge.loc.line);
+  }
+  for (size_t j = 0; j < out_w[b].size(); ++j)
+    if (out_w[b][j] != kInheritedWidth)
+      own += std::string(own.empty() ? "" : ", ") + "'" + PortName(d, b, j, true) + "' has width " +
+             std::to_string(out_w[b][j]);
+  std::string message = "width conflict at block '" + fb.name + "' (" + fb.type + "): " + what;
+  if (!wires.empty()) message += "; fed by " + wires;
+  if (!own.empty()) message += "; " + own;
+  return DiagramError(loc, message);
+}
+
 void PropagateWidths(FlatDiagram& d, const std::vector<std::vector<int>>& feed) {
   const size_t n = d.blocks.size();
   std::vector<std::vector<int>> in_w(n), out_w(n);
@@ -135,8 +166,7 @@ void PropagateWidths(FlatDiagram& d, const std::vector<std::vector<int>>& feed) 
       try {
         d.blocks[b].block->PropagateWidths(ctx);
       } catch (const WidthError& e) {
-        throw DiagramError(d.blocks[b].loc, "block '" + d.blocks[b].name + "' (" +
-                                                d.blocks[b].type + "): " + e.what());
+        throw BlockWidthConflict(d, feed, out_w, b, e.what());
       }
       changed = changed || ctx.changed();
     }
@@ -172,8 +202,7 @@ void PropagateWidths(FlatDiagram& d, const std::vector<std::vector<int>>& feed) 
       try {
         d.blocks[b].block->PropagateWidths(ctx);
       } catch (const WidthError& e) {
-        throw DiagramError(d.blocks[b].loc, "block '" + d.blocks[b].name + "' (" +
-                                                d.blocks[b].type + "): " + e.what());
+        throw BlockWidthConflict(d, feed, out_w, b, e.what());
       }
       for (int k : edges_of[b]) {
         const FlatEdge& e = d.edges[k];
@@ -515,7 +544,8 @@ std::unique_ptr<CompiledDiagram> CompileFlat(FlatDiagram flat) {
     constexpr long kMaxTotal = 100000000;
     long signals = cd->signal_buffer_size;
     for (const OutputPort& p : block.outputs()) signals += p.width;
-    if (signals > kMaxTotal || static_cast<long>(cd->num_states) + block.num_states() > kMaxTotal / 10)
+    if (signals > kMaxTotal ||
+        static_cast<long>(cd->num_states) + block.num_states() > kMaxTotal / 10)
       throw DiagramError(d.blocks[b].loc,
                          "block '" + d.blocks[b].name + "': the diagram's signals would have " +
                              "more than 1e8 elements, or its states more than 1e7");

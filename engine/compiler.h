@@ -34,6 +34,10 @@ struct CompileOptions {
   const YNode* simulation = nullptr;
   // Where diagram files come from: read and parsed once for many compiles, or (null) from disk.
   std::shared_ptr<DiagramFileCache> file_cache;
+  // The most blocks flattening may instantiate, counting subsystem blocks and their leaves: a
+  // file that uses itself twice per level grows exponentially (31 files of 5 lines: 2^30
+  // leaves), and must be a located error long before memory runs out.
+  long max_blocks = 1000000;
 };
 
 // Every error is a located DiagramError.
