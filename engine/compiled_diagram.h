@@ -3,11 +3,13 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/block.h"
 #include "engine/diagnostics.h"
 #include "engine/settings.h"
+#include "engine/value.h"
 
 namespace wiresim {
 
@@ -34,6 +36,10 @@ struct FlatBlock {
 struct FlatDiagram {
   std::string name;
   std::string path;
+  // What the record of a run (run_record.h) says about how the diagram was made: every
+  // diagram file read, in the order first read, and the top-level workspace as evaluated.
+  std::vector<std::string> files_read;
+  std::vector<std::pair<std::string, Value>> parameters;
   std::vector<FlatBlock> blocks;
   std::vector<FlatEdge> edges;
   SimulationSettings settings;

@@ -5,6 +5,7 @@
 // Subsystem blocks recurse into their file with the prefix "name."; connections are resolved
 // within the file that writes them, a subsystem's ports mapping onto its Inport and Outport
 // blocks.
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -80,6 +81,8 @@ class Flattener {
     files_.push_back(options_.file_cache
                          ? options_.file_cache->Load(path, ref)
                          : std::make_shared<const DiagramFile>(LoadDiagramFile(path, ref)));
+    if (std::find(out_->files_read.begin(), out_->files_read.end(), path) == out_->files_read.end())
+      out_->files_read.push_back(path);
     const DiagramFile& file = *files_.back();
     workspaces_.push_back(std::make_unique<Workspace>());
     Workspace& ws = *workspaces_.back();
@@ -88,6 +91,7 @@ class Flattener {
       out_->name = file.name;
       out_->path = path;
       out_->settings = ReadTopSettings(file, ws);
+      for (const std::string& name : ws.names()) out_->parameters.push_back({name, *ws.Find(name)});
     }
 
     std::map<std::string, LocalEntity> local;

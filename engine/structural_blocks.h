@@ -16,4 +16,8 @@ inline constexpr const char* kOutportType = "Outport";
 // The three types' catalogue entries; BlockRegistry::Global() registers them when it is built.
 std::vector<BlockTypeInfo> StructuralBlockTypes();
 
+// Nothing to do any more: the registry holds the structural types from the start. Kept so that
+// code written when they were registered lazily still builds; new code need not call it.
+inline void RegisterStructuralBlocks() {}
+
 }  // namespace wiresim

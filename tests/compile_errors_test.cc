@@ -2,6 +2,7 @@
 // block by its flattened name (defect 5), and a subsystem bomb is a located error (issue 9).
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "engine/compiler.h"
@@ -76,16 +77,17 @@ TEST(FlattenedNames, AnErrorInsideASubsystemNamesTheBlockByItsFullName) {
 
 // Level k uses level k + 1 twice; the last level is one Gain: 2^levels leaves.
 std::string WriteBomb(int levels) {
-  std::string dir = testing::TempDir();
-  for (int k = 0; k < levels; ++k) {
-    std::string next = "l" + std::to_string(k + 1) + ".yaml";
-    std::ofstream(dir + "/l" + std::to_string(k) + ".yaml")
-        << "wiresim: 1\nblocks:\n  a: {type: Subsystem, file: " << next
-        << "}\n  b: {type: Subsystem, file: " << next << "}\n";
-  }
-  std::ofstream(dir + "/l" + std::to_string(levels) + ".yaml")
-      << "wiresim: 1\nblocks:\n  k: {type: Constant, value: 1}\n";
-  return dir + "/l0.yaml";
+  const std::filesystem::path dir = testing::TempDir();
+  auto file = [](int k) {
+    const std::string number = std::to_string(k);
+    return "l" + number + ".yaml";
+  };
+  for (int k = 0; k < levels; ++k)
+    std::ofstream(dir / file(k)) << "wiresim: 1\nblocks:\n  a: {type: Subsystem, file: "
+                                 << file(k + 1) << "}\n  b: {type: Subsystem, file: " << file(k + 1)
+                                 << "}\n";
+  std::ofstream(dir / file(levels)) << "wiresim: 1\nblocks:\n  k: {type: Constant, value: 1}\n";
+  return (dir / file(0)).string();
 }
 
 TEST(FlattenedBlockCap, ASubsystemBombIsALocatedErrorPastTheCap) {

@@ -8,6 +8,7 @@
 #include <new>
 
 #include "engine/compiler.h"
+#include "engine/run_record.h"
 #include "engine/simulator.h"
 #include "engine/value.h"
 #include "tools/cli/commands.h"
@@ -117,6 +118,9 @@ int Run(const RunArgs& args) {
     fail_time = last_time;
   }
   if (bar) bar->Clear();
+  if (auto e = WriteRunRecord(args.output_dir, {cd.get(), args.sets, stats, status, failure});
+      !e.empty())
+    std::cerr << "wiresim: " << e << "\n";
   double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   if (status != 0) {

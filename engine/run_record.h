@@ -1,0 +1,38 @@
+// The record of a run, DIR/run.yaml: with it, a CSV says exactly how it was made.
+//
+//   wiresim: version        diagram: path, and files: a SHA-256 of every diagram file read
+//   set: the --set overrides, as given
+//   parameters: the top-level workspace as evaluated (overrides applied)
+//   simulation: every setting in force (command-line options applied)
+//   statistics: steps, RHS evaluations, events, ...; exit_status: 0, 1 (run failed)
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/compiled_diagram.h"
+#include "engine/simulator.h"
+
+namespace wiresim {
+
+struct RunRecord {
+  const CompiledDiagram* diagram = nullptr;
+  std::vector<std::string> sets;
+  SimulationStats stats;
+  int exit_status = 0;
+  std::string failure;  // the error of a failed run, empty on success
+};
+
+// The run record as YAML text.
+std::string RunRecordYaml(const RunRecord& record);
+// Writes DIR/run.yaml (a temporary file renamed, so a reader never sees half of one). Returns
+// "" or, when it cannot be written, why.
+std::string WriteRunRecord(const std::string& dir, const RunRecord& record);
+
+// The SHA-256 of a file's bytes as 64 lowercase hex digits (nettle); throws when unreadable.
+std::string Sha256OfFile(const std::string& path);
+
+// wiresim's version, from CMake's project(VERSION).
+const char* WiresimVersion();
+
+}  // namespace wiresim
