@@ -328,7 +328,7 @@ TEST(CompilerErrors, WidthsThatDisagree) {
   ExpectError(
       "wiresim: 1\nblocks:\n  c: {type: Constant, value: [1, 2]}\n"
       "  g: {type: Gain, gain: [[1, 2, 3]]}\nconnections:\n  - c -> g\n",
-      "test.yaml:4:3", "input has width 2");
+      "test.yaml:6:5", "fed by 'c.out' (width 2) -> 'g.in'");
 }
 
 TEST(CompilerErrors, SubsystemThatIncludesItself) {

@@ -7,6 +7,7 @@
 // thread's CSVs must be byte-identical to the others' (one process, one input: one answer).
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -20,7 +21,7 @@
 namespace wiresim {
 namespace {
 
-constexpr int kThreads = 8;
+const int kThreads = std::getenv("WIRESIM_THREADS") ? std::atoi(std::getenv("WIRESIM_THREADS")) : 8;
 
 std::string ReadFile(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
