@@ -62,11 +62,9 @@ find_package(Threads REQUIRED)                    # a sweep's --jobs
 file(GLOB WIRESIM_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cc)
 add_library(wiresim_engine STATIC ${WIRESIM_ENGINE_SOURCES})
 target_include_directories(wiresim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# The record of a run (engine/run_record.cc): the version it names, SHA-256 from nettle.
+# The record of a run (engine/run_record.cc) names the version.
 set_source_files_properties(engine/run_record.cc PROPERTIES
   COMPILE_DEFINITIONS WIRESIM_VERSION="${PROJECT_VERSION}")
-find_library(WIRESIM_NETTLE nettle REQUIRED)
-target_link_libraries(wiresim_engine PUBLIC ${WIRESIM_NETTLE})
 target_link_libraries(wiresim_engine PUBLIC Eigen3::Eigen yaml-cpp muparser::muparser
                       SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)

@@ -1,11 +1,12 @@
 #include "engine/run_record.h"
 
-#include <nettle/sha2.h>
+#include <openssl/evp.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 
 #include "engine/value.h"
@@ -78,16 +79,20 @@ const char* WiresimVersion() { return WIRESIM_VERSION; }
 std::string Sha256OfFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw std::runtime_error("cannot read '" + path + "'");
-  sha256_ctx ctx;
-  sha256_init(&ctx);
+  // OpenSSL's libcrypto, which the engine links already (the sweep's input hashes).
+  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
+  if (ctx == nullptr || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1)
+    throw std::runtime_error("SHA-256 unavailable");
   char buf[1 << 16];
   while (in.read(buf, sizeof buf) || in.gcount() > 0)
-    sha256_update(&ctx, static_cast<size_t>(in.gcount()), reinterpret_cast<const uint8_t*>(buf));
-  uint8_t digest[SHA256_DIGEST_SIZE];
-  sha256_digest(&ctx, SHA256_DIGEST_SIZE, digest);
+    EVP_DigestUpdate(ctx.get(), buf, static_cast<size_t>(in.gcount()));
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  EVP_DigestFinal_ex(ctx.get(), digest, &length);
   static const char kHex[] = "0123456789abcdef";
   std::string hex;
-  for (uint8_t b : digest) {
+  for (unsigned int i = 0; i < length; ++i) {
+    const unsigned char b = digest[i];
     hex += kHex[b >> 4];
     hex += kHex[b & 15];
   }
