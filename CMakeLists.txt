@@ -13,6 +13,11 @@ option(WIRESIM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(WIRESIM_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(WIRESIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(WIRESIM_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(WIRESIM_TSAN "Build with ThreadSanitizer (tools/test.sh builds only wiresim_thread_tests)" OFF)
+if(WIRESIM_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
 if(WIRESIM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -57,6 +62,9 @@ find_package(Threads REQUIRED)                    # a sweep's --jobs
 file(GLOB WIRESIM_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cc)
 add_library(wiresim_engine STATIC ${WIRESIM_ENGINE_SOURCES})
 target_include_directories(wiresim_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The record of a run (engine/run_record.cc) names the version.
+set_source_files_properties(engine/run_record.cc PROPERTIES
+  COMPILE_DEFINITIONS WIRESIM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(wiresim_engine PUBLIC Eigen3::Eigen yaml-cpp muparser::muparser
                       SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
@@ -98,6 +106,7 @@ target_link_libraries(wiresim PRIVATE nlohmann_json::nlohmann_json)
 if(WIRESIM_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
+  find_package(Threads REQUIRED)
   include(GoogleTest)
   file(GLOB WIRESIM_TEST_SOURCES CONFIGURE_DEPENDS tests/*_test.cc)
   add_executable(wiresim_tests ${WIRESIM_TEST_SOURCES} tests/test_util.cc tests/block_harness.cc)
@@ -108,6 +117,14 @@ if(WIRESIM_BUILD_TESTS)
     WIRESIM_BINARY="$<TARGET_FILE:wiresim>")
   add_dependencies(wiresim_tests wiresim)
   gtest_discover_tests(wiresim_tests DISCOVERY_TIMEOUT 60)
+  # The thread tests: their own binary, so that the ThreadSanitizer leg builds only this.
+  file(GLOB WIRESIM_THREAD_TEST_SOURCES CONFIGURE_DEPENDS tests/threads/*_test.cc)
+  add_executable(wiresim_thread_tests ${WIRESIM_THREAD_TEST_SOURCES})
+  target_link_libraries(wiresim_thread_tests PRIVATE wiresim_blocks wiresim_engine
+                        GTest::gtest GTest::gtest_main Threads::Threads)
+  target_compile_definitions(wiresim_thread_tests PRIVATE
+    WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  gtest_discover_tests(wiresim_thread_tests DISCOVERY_TIMEOUT 60)
 endif()
 
 # Python: Debian's interpreter, which sees Debian's python3-* packages (numpy, pytest, ...),

@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libmuparser-dev
           libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
-          nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil libssl-dev
+          nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil libssl-dev graphviz
           pybind11-dev python3-dev python3-numpy)
 packages+=(libsuitesparse-dev)  # KLU for the optimized CVODE (tools/build_sundials.sh)
 # Only the test suite (tools/test.sh passes --test): a headless browser for the report page,
