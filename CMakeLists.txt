@@ -94,6 +94,8 @@ target_sources(wiresim PRIVATE ${WIRESIM_WEB_CC})
 # `wiresim schema` writes JSON with nlohmann/json (header-only).
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(wiresim PRIVATE nlohmann_json::nlohmann_json)
+# `wiresim --version` prints the project's version above.
+target_compile_definitions(wiresim PRIVATE WIRESIM_VERSION="${PROJECT_VERSION}")
 
 if(WIRESIM_BUILD_TESTS)
   enable_testing()

@@ -87,6 +87,9 @@ LinearRealization RealizeTransferFunction(Eigen::VectorXd num, const Eigen::Vect
                                           const std::string& num_param,
                                           const std::string& den_param) {
   if (den.size() == 0) throw ParamError(den_param, "the denominator has no coefficients");
+  // An empty list is a typing slip, not a zero transfer function (that is written [0]).
+  if (num.size() == 0)
+    throw ParamError(num_param, "the numerator has no coefficients (write [0] for zero)");
   if (den[0] == 0)
     throw ParamError(den_param, "the leading coefficient of the denominator (of s^" +
                                     std::to_string(den.size() - 1) + ") must not be zero");

@@ -35,6 +35,11 @@ class Scope : public Block {
     for (const std::string& name : names) {
       if (!seen.insert(name).second)
         throw ParamError("inputs", "names '" + name + "' twice; input names must be unique");
+      // The CSV's first column is `time`: an input of that name would give two.
+      if (name == "time")
+        throw ParamError("inputs",
+                         "'time' is the name of the CSV's first column; name the input "
+                         "otherwise (t, clock, ...)");
       DeclareInput(name);
     }
     int decimation = params.Integer("decimation");

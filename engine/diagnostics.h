@@ -16,6 +16,11 @@ struct SourceLoc {
   std::string ToString() const;  // "file:line:col" (or "file" when line is 0)
 };
 
+// Text from a file as quoted in a message: control characters written as escapes (\n, \t,
+// \x00), and anything longer than `max` characters cut to its start, an ellipsis and its
+// length, so that a message never carries a whole file or a 10 MB value.
+std::string Excerpt(const std::string& text, size_t max = 80);
+
 // An invalid diagram or command line: nothing was simulated (exit status 2).
 class DiagramError : public std::runtime_error {
  public:

@@ -33,8 +33,8 @@ void CheckKeys(const YNode& map, const std::vector<std::string>& known, const st
     if (!ok) {
       std::string list;
       for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      throw DiagramError(
-          key.loc(), "unknown key '" + key.scalar() + "' in " + where + " (known: " + list + ")");
+      throw DiagramError(key.loc(), "unknown key '" + Excerpt(key.scalar()) + "' in " + where +
+                                        " (known: " + list + ")");
     }
   }
 }
@@ -45,7 +45,12 @@ DiagramFile Build(YNode root, const std::string& path) {
   file.root = std::move(root);
   const YNode& r = file.root;
   if (r.is_null()) throw DiagramError({path, 1, 1}, "empty diagram file (expected 'wiresim: 1')");
-  RequireMapping(r, "a diagram file");
+  // Not even a mapping: some other file (a Subsystem's `file:` may name any path). Its text is
+  // not quoted back: the message must not disclose what the file holds.
+  if (!r.is_mapping())
+    throw DiagramError({path, 1, 1}, "not a wiresim diagram: the file holds " +
+                                         std::string(r.is_scalar() ? "text" : "a list") +
+                                         ", not a mapping that starts with 'wiresim: 1'");
   CheckKeys(r,
             {"wiresim", "name", "description", "parameters", "simulation", "blocks", "connections"},
             "the diagram");
@@ -65,9 +70,9 @@ DiagramFile Build(YNode root, const std::string& path) {
     RequireMapping(*p, "'parameters'");
     for (const YNode& key : p->keys()) {
       if (!IsValidName(key.scalar()))
-        throw DiagramError(
-            key.loc(),
-            "'" + key.scalar() + "' is not a valid parameter name ([A-Za-z_][A-Za-z0-9_]*)");
+        throw DiagramError(key.loc(),
+                           "'" + Excerpt(key.scalar()) +
+                               "' is not a valid parameter name ([A-Za-z_][A-Za-z0-9_]*)");
     }
     file.parameters = p;
   }
@@ -83,8 +88,8 @@ DiagramFile Build(YNode root, const std::string& path) {
     const YNode& key = blocks->keys()[i];
     const YNode& entry = blocks->items()[i];
     if (!IsValidName(key.scalar()))
-      throw DiagramError(
-          key.loc(), "'" + key.scalar() + "' is not a valid block name ([A-Za-z_][A-Za-z0-9_]*)");
+      throw DiagramError(key.loc(), "'" + Excerpt(key.scalar()) +
+                                        "' is not a valid block name ([A-Za-z_][A-Za-z0-9_]*)");
     if (!entry.is_mapping())
       throw DiagramError(entry.loc(), "block '" + key.scalar() +
                                           "' must be a mapping with a 'type', such as "

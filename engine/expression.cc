@@ -14,14 +14,14 @@ namespace {
 double Atan2(double y, double x) { return std::atan2(y, x); }
 
 // An expression as quoted in a message: a very long one (a million characters) is cut.
-std::string Quoted(const std::string& expr) {
-  if (expr.size() <= 200) return expr;
-  return expr.substr(0, 120) + "... (" + std::to_string(expr.size()) + " characters)";
-}
+std::string Quoted(const std::string& expr) { return Excerpt(expr); }
 
-// A parser with the language's constants and functions, and nothing bound yet.
+// A parser with the language's constants and functions, and nothing bound yet. muparser's own
+// constants _pi and _e (its _pi is 3.141592653589, 13 digits) are not the language's: only pi
+// and e are.
 std::unique_ptr<mu::Parser> MakeParser() {
   auto p = std::make_unique<mu::Parser>();
+  p->ClearConst();
   p->DefineConst("pi", M_PI);
   p->DefineConst("e", M_E);
   p->DefineFun("atan2", Atan2);
@@ -50,6 +50,28 @@ std::vector<std::string> UsedNames(const std::string& expr, std::string* error, 
   return names;
 }
 
+// Where the first comma outside parentheses is (muparser reads "1, 2" as two expressions and
+// gives the last), for the message that refuses it.
+size_t TopLevelComma(const std::string& expr) {
+  int depth = 0;
+  for (size_t i = 0; i < expr.size(); ++i) {
+    if (expr[i] == '(') ++depth;
+    if (expr[i] == ')') --depth;
+    if (expr[i] == ',' && depth == 0) return i;
+  }
+  return 0;
+}
+
+// The name a user who writes "inf" or "nan" meant, for the message about an undefined name.
+std::string UndefinedNameHint(const std::string& name) {
+  if (name == "inf" || name == "Inf" || name == "infinity")
+    return "; infinity is written .inf (plain, unquoted)";
+  if (name == "nan" || name == "NaN") return "; NaN is never a valid value";
+  if (name == "_pi" || name == "_e")
+    return "; the constants are pi and e (" + name + " is muparser's, not wiresim's)";
+  return "";
+}
+
 SourceLoc OffsetLoc(const YNode& node, int pos) {
   SourceLoc loc = node.loc();
   if (pos >= 0 && node.scalar().find('\n') == std::string::npos)
@@ -73,8 +95,9 @@ double EvaluateScalarExpression(const YNode& node, const Workspace& ws, const st
       for (const std::string& n : ws.names()) known += (known.empty() ? "" : ", ") + n;
       throw DiagramError(
           OffsetLoc(node, static_cast<int>(expr.find(name))),
-          what + ": undefined name '" + name + "' in '" + Quoted(expr) + "'" +
-              (known.empty() ? " (the workspace is empty)" : " (defined: " + known + ")"));
+          what + ": undefined name '" + Excerpt(name) + "' in '" + Quoted(expr) + "'" +
+              (known.empty() ? " (the workspace is empty)" : " (defined: " + Excerpt(known) + ")") +
+              UndefinedNameHint(name));
     }
     if (!v->is_scalar())
       throw DiagramError(node.loc(), what + ": '" + name + "' is " + v->ShapeName() +
@@ -83,22 +106,30 @@ double EvaluateScalarExpression(const YNode& node, const Workspace& ws, const st
                                          (v->is_vector() ? "vector" : "matrix") + ")");
     p->DefineConst(name, v->scalar());
   }
+  double x = 0;
   try {
     p->SetExpr(expr);
-    return p->Eval();
+    x = p->Eval();
   } catch (const mu::Parser::exception_type& e) {
     throw DiagramError(OffsetLoc(node, e.GetPos()),
                        what + ": cannot evaluate '" + Quoted(expr) + "': " + e.GetMsg());
   }
+  if (p->GetNumResults() > 1)
+    throw DiagramError(OffsetLoc(node, static_cast<int>(TopLevelComma(expr))),
+                       what + ": '" + Quoted(expr) + "' is " + std::to_string(p->GetNumResults()) +
+                           " expressions separated by commas; a value is one expression (write "
+                           "a list, [1, 2], for a vector)");
+  return x;
 }
 
 void CheckFinite(double x, bool from_literal, const YNode& node, const std::string& what,
                  ValueRules rules) {
   if (std::isnan(x))
-    throw DiagramError(node.loc(), what + ": '" + node.scalar() + "' is not a number (NaN)");
+    throw DiagramError(node.loc(),
+                       what + ": '" + Excerpt(node.scalar()) + "' is not a number (NaN)");
   if (std::isinf(x) && !(from_literal && rules.allow_non_finite)) {
     throw DiagramError(node.loc(),
-                       what + ": '" + node.scalar() + "' is infinite" +
+                       what + ": '" + Excerpt(node.scalar()) + "' is infinite" +
                            (from_literal ? " where a finite value is needed"
                                          : " (a division by zero?); a finite value is needed"));
   }
@@ -280,8 +311,8 @@ CompiledExpression::CompiledExpression(const std::string& expr, const Workspace&
       std::string known;
       for (const std::string& n : variables) known += (known.empty() ? "" : ", ") + n;
       for (const std::string& n : ws.names()) known += (known.empty() ? "" : ", ") + n;
-      throw ParamError(param,
-                       "undefined name '" + name + "' in '" + Quoted(expr) + "' (known: " + known + ")");
+      throw ParamError(param, "undefined name '" + Excerpt(name) + "' in '" + Quoted(expr) +
+                                  "' (known: " + Excerpt(known) + ")" + UndefinedNameHint(name));
     }
     if (!v->is_scalar())
       throw ParamError(param,
@@ -294,6 +325,10 @@ CompiledExpression::CompiledExpression(const std::string& expr, const Workspace&
   } catch (const mu::Parser::exception_type& e) {
     throw ParamError(param, "cannot parse '" + Quoted(expr) + "': " + e.GetMsg());
   }
+  if (parser_->GetNumResults() > 1)
+    throw ParamError(param, "'" + Quoted(expr) +
+                                "' is several expressions separated by commas; an expression "
+                                "gives one value");
 }
 
 CompiledExpression::~CompiledExpression() = default;

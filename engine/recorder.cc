@@ -3,11 +3,13 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
-#include <filesystem>
+#include <map>
 #include <stdexcept>
 
 #include "engine/evaluator.h"
@@ -30,6 +32,20 @@ void AppendNumber(std::string& out, double x) {
   out.append(buf, res.ptr);
 }
 
+// Names that differ only in case are one file on macOS and Windows: refused everywhere, so
+// that a diagram writes the same files on every system.
+void CheckCaseCollision(std::map<std::string, const FlatBlock*>& seen, const FlatBlock& fb) {
+  std::string folded = fb.name;
+  for (char& c : folded) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  auto [it, is_new] = seen.emplace(folded, &fb);
+  if (!is_new)
+    throw DiagramError(fb.loc, "Scopes '" + it->second->name + "' and '" + fb.name +
+                                   "' would write files whose names differ only in case (" +
+                                   fb.name +
+                                   ".csv), which are one file on macOS and Windows; "
+                                   "rename one");
+}
+
 }  // namespace
 
 std::vector<std::string> Recorder::ColumnNames(const CompiledDiagram& cd, int block) {
@@ -45,44 +61,70 @@ std::vector<std::string> Recorder::ColumnNames(const CompiledDiagram& cd, int bl
   return names;
 }
 
-Recorder::Recorder(const CompiledDiagram& cd, const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw DiagramError({}, "cannot create output directory '" + dir +
-                               "': " + (ec ? ec.message() : "a file of that name exists"));
-  for (size_t b = 0; b < cd.flat.blocks.size(); ++b) {
-    const Block& block = *cd.flat.blocks[b].block;
-    if (!block.records_inputs()) continue;
-    std::string path = (std::filesystem::path(dir) / (cd.flat.blocks[b].name + ".csv")).string();
-    int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) throw DiagramError({}, "cannot write '" + path + "': " + std::strerror(errno));
-    File f{static_cast<int>(b), block.record_decimation(), fd, "", path};
-    std::vector<std::string> names = ColumnNames(cd, static_cast<int>(b));
-    for (size_t k = 0; k < names.size(); ++k) f.buffer += (k ? "," : "") + names[k];
-    f.buffer += '\n';
-    files_.push_back(std::move(f));
-    paths_.push_back(path);
-  }
-  // A header that cannot be written (a full disk, a file that is /dev/full) is known before the
-  // run: a DiagramError, as for a file that cannot be opened (it escaped the CLI's handler).
+Recorder::Recorder(const CompiledDiagram& cd, const std::string& dir)
+    : lock_(OutputFolderLock::Acquire(dir)), staged_(lock_) {
   try {
+    OpenFiles(cd);
+    // A header that cannot be written (a full disk, a file size limit) is known before the
+    // run: a DiagramError, as for a file that cannot be opened.
     Flush();
   } catch (const std::runtime_error& e) {
-    for (File& f : files_) ::close(f.fd);
+    CloseFiles();
+    staged_.Discard();
+    if (dynamic_cast<const DiagramError*>(&e) != nullptr) throw;
     throw DiagramError({}, e.what());
   }
   last_flush_ = std::chrono::steady_clock::now();
 }
 
-Recorder::~Recorder() {
+void Recorder::OpenFiles(const CompiledDiagram& cd) {
+  std::map<std::string, const FlatBlock*> seen;
+  for (size_t b = 0; b < cd.flat.blocks.size(); ++b) {
+    const FlatBlock& fb = cd.flat.blocks[b];
+    const Block& block = *fb.block;
+    if (!block.records_inputs()) continue;
+    CheckCaseCollision(seen, fb);
+    int fd = staged_.Open(fb.name + ".csv");
+    File f{static_cast<int>(b), block.record_decimation(), fd, "",
+           staged_.final_path(files_.size())};
+    std::vector<std::string> names = ColumnNames(cd, static_cast<int>(b));
+    for (size_t k = 0; k < names.size(); ++k) f.buffer += (k ? "," : "") + names[k];
+    f.buffer += '\n';
+    files_.push_back(std::move(f));
+    paths_.push_back(files_.back().path);
+  }
+}
+
+void Recorder::CloseFiles() {
+  for (File& f : files_) {
+    if (f.fd >= 0) ::close(f.fd);
+    f.fd = -1;
+  }
+}
+
+void Recorder::Finish() {
+  if (finished_) return;
+  finished_ = true;
+  std::string error;
   for (File& f : files_) {
     try {
       WriteOut(f);
-    } catch (...) {
-      // Destruction after an error: the error was reported already.
+    } catch (const std::runtime_error& e) {
+      if (error.empty()) error = e.what();
     }
-    ::close(f.fd);
+  }
+  CloseFiles();
+  std::string rename_error = staged_.Commit();
+  if (error.empty()) error = rename_error;
+  if (!error.empty()) throw std::runtime_error(error);
+}
+
+Recorder::~Recorder() {
+  try {
+    Finish();
+  } catch (const std::exception& e) {
+    // A write error was most likely reported already by the run; a rename error was not.
+    std::fprintf(stderr, "wiresim: error: %s\n", e.what());
   }
 }
 
@@ -105,6 +147,7 @@ void Recorder::Record(const Evaluator& ev, double t, long grid_index, bool force
 }
 
 void Recorder::WriteOut(File& f) {
+  if (f.fd < 0) return;
   size_t done = 0;
   while (done < f.buffer.size()) {
     ssize_t n = ::write(f.fd, f.buffer.data() + done, f.buffer.size() - done);

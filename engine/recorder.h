@@ -2,13 +2,18 @@
 //
 // Rows are appended to a buffer whole and written out with one write() when it fills, at
 // least every second, and at the end, so an interrupted run leaves only complete rows on disk.
+// The files are staged (engine/output_folder.h): written as DIR/.NAME.csv.partial under the
+// folder's lock and renamed to DIR/NAME.csv when the recorder is finished or destroyed, so a
+// second run never mixes its rows with this one's and an error before the run destroys nothing.
 #pragma once
 
 #include <chrono>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/compiled_diagram.h"
+#include "engine/output_folder.h"
 #include "engine/record_sink.h"
 
 namespace wiresim {
@@ -18,8 +23,10 @@ class Evaluator;
 // A file could not be written: before the run it is a DiagramError; mid-run a SimulationError.
 class Recorder : public RecordSink {
  public:
-  // Creates `dir` if needed and opens every file, writing the header. Throws DiagramError.
+  // Creates and locks `dir` if needed and opens every file, writing the header. Throws
+  // DiagramError, leaving the folder as it was.
   Recorder(const CompiledDiagram& cd, const std::string& dir);
+  // Finishes (below) if that was not done; an error is written to stderr, as nothing can throw.
   ~Recorder() override;
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
@@ -31,6 +38,9 @@ class Recorder : public RecordSink {
   void Flush() override;
   // Flushes now if the last flush is older than a second.
   void FlushIfDue() override;
+  // Writes out what is buffered, closes the files and renames them into place. Throws
+  // std::runtime_error on an error (the files that can be renamed are).
+  void Finish();
   const std::vector<std::string>& paths() const { return paths_; }
   static std::vector<std::string> ColumnNames(const CompiledDiagram& cd, int block);
 
@@ -44,7 +54,12 @@ class Recorder : public RecordSink {
     double last_time = -kInfinity;
   };
   void WriteOut(File& f);
+  void OpenFiles(const CompiledDiagram& cd);
+  void CloseFiles();
 
+  std::shared_ptr<OutputFolderLock> lock_;
+  StagedFiles staged_;
+  bool finished_ = false;
   std::vector<File> files_;
   std::vector<std::string> paths_;
   std::chrono::steady_clock::time_point last_flush_;

@@ -85,6 +85,14 @@ SimulationSettings ReadSimulationSettings(const YNode* node, const Workspace& ws
         throw DiagramError(value.loc(), what + " must be positive, got " + FormatDouble(x));
       return x;
     };
+    // A tolerance below the smallest normal double (2.2e-308) is no tolerance CVODE can meet;
+    // a subnormal one (1e-320) reached it unchecked.
+    auto tolerance = [&](double x) {
+      if (positive(x) < 2.2250738585072014e-308)
+        throw DiagramError(value.loc(),
+                           what + " must be at least 2.2e-308, got " + FormatDouble(x));
+      return x;
+    };
     if (k == "start_time") {
       s.start_time = number();
     } else if (k == "stop_time") {
@@ -94,9 +102,9 @@ SimulationSettings ReadSimulationSettings(const YNode* node, const Workspace& ws
         throw DiagramError(
             value.loc(), "unknown solver " + value.KindName() + " (known: bdf, adams, rk4, euler)");
     } else if (k == "rel_tol") {
-      s.rel_tol = positive(number());
+      s.rel_tol = tolerance(number());
     } else if (k == "abs_tol") {
-      s.abs_tol = positive(number());
+      s.abs_tol = tolerance(number());
     } else if (k == "max_step") {
       if (value.is_scalar() && value.scalar() == "auto") {
         s.max_step_auto = true;

@@ -1,7 +1,12 @@
 #include "engine/yaml_tree.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
-#include <fstream>
+#include <cerrno>
+#include <cstring>
 #include <map>
 #include <sstream>
 #include <unordered_map>
@@ -30,8 +35,11 @@ std::string YNode::KindName() const {
   switch (kind_) {
     case Kind::kNull:
       return "nothing";
-    case Kind::kScalar:
-      return "'" + scalar_ + "'";
+    case Kind::kScalar: {
+      std::string quoted = Excerpt(scalar_);  // built in place: GCC 12 warns on "'" + s + "'"
+      quoted.insert(quoted.begin(), '\'');
+      return quoted += '\'';
+    }
     case Kind::kSequence:
       return "a list";
     case Kind::kMapping:
@@ -180,9 +188,14 @@ class TreeBuilder : public YAML::EventHandler {
       if (!node.is_scalar())
         throw DiagramError(node.loc(),
                            "a mapping key must be a plain name, not " + node.KindName());
+      // YAML 1.1's merge key: yaml-cpp passes it on as a key named "<<", which then read as a
+      // parameter or "has no 'type'". wiresim does not merge mappings.
+      if (node.scalar() == "<<" && !node.quoted())
+        throw DiagramError(node.loc(),
+                           "merge keys ('<<') are not supported: write the keys out in full");
       auto [first, is_new] = top.key_lines.emplace(node.scalar(), node.loc().line);
       if (!is_new) {
-        throw DiagramError(node.loc(), "duplicate key '" + node.scalar() +
+        throw DiagramError(node.loc(), "duplicate key '" + Excerpt(node.scalar()) +
                                            "' (first defined at line " +
                                            std::to_string(first->second) + ")");
       }
@@ -202,7 +215,104 @@ class TreeBuilder : public YAML::EventHandler {
 
 }  // namespace
 
+std::string ReadDiagramText(const std::string& path, const SourceLoc& referenced_from) {
+  std::string quoted = Excerpt(path, 200);
+  quoted.insert(quoted.begin(), '\'');
+  quoted += '\'';
+  // O_NONBLOCK: opening a FIFO would otherwise wait for a writer forever.
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0)
+    throw DiagramError(referenced_from, "cannot open file " + quoted + ": " + std::strerror(errno));
+  struct stat st;
+  std::string problem;
+  if (::fstat(fd, &st) != 0) {
+    problem = std::strerror(errno);
+  } else if (S_ISDIR(st.st_mode)) {
+    problem = "it is a directory";
+  } else if (!S_ISREG(st.st_mode)) {
+    // /dev/zero, /dev/urandom, a FIFO, a socket: read forever, or block.
+    problem = "it is not a regular file (a device, a FIFO or a socket)";
+  } else if (static_cast<std::uintmax_t>(st.st_size) > kMaxFileBytes) {
+    problem = "it is " + std::to_string(st.st_size) + " bytes; a diagram file may have at most " +
+              std::to_string(kMaxFileBytes) + " (64 MiB)";
+  }
+  if (!problem.empty()) {
+    ::close(fd);
+    throw DiagramError(referenced_from, "cannot read file " + quoted + ": " + problem);
+  }
+  std::string text(static_cast<size_t>(st.st_size), '\0');
+  size_t done = 0;
+  while (done < text.size()) {
+    ssize_t n = ::pread(fd, text.data() + done, text.size() - done, static_cast<off_t>(done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) problem = std::strerror(errno);
+    if (n <= 0) break;  // a file that shrank while read: what was there
+    done += static_cast<size_t>(n);
+  }
+  ::close(fd);
+  if (!problem.empty())
+    throw DiagramError(referenced_from, "cannot read file " + quoted + ": " + problem);
+  text.resize(done);
+  return text;
+}
+
+namespace {
+
+// The line and column (1-based) of byte `pos` of `text`.
+SourceLoc LocOfByte(const std::string& text, size_t pos, const std::string& file_name) {
+  int line = 1;
+  size_t line_start = 0;
+  for (size_t i = 0; i < pos && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      line_start = i + 1;
+    }
+  }
+  return {file_name, line, static_cast<int>(pos - line_start) + 1};
+}
+
+// A NUL byte is never YAML; yaml-cpp would print the text around it raw.
+void RejectNulBytes(const std::string& text, const std::string& file_name) {
+  size_t nul = text.find('\0');
+  if (nul != std::string::npos)
+    throw DiagramError(LocOfByte(text, nul, file_name),
+                       "the file holds a NUL byte: not a text file (a binary file, or UTF-16?)");
+}
+
+// The first line at or before `last_line` whose indentation holds a tab, or 0. yaml-cpp reports
+// a tab in the indentation as "illegal map value" or worse, lines later.
+int LineWithTabIndentation(const std::string& text, int last_line) {
+  int line = 1;
+  size_t start = 0;
+  while (start <= text.size() && line <= last_line) {
+    size_t i = start;
+    while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) {
+      if (text[i] == '\t') return line;
+      ++i;
+    }
+    size_t end = text.find('\n', start);
+    if (end == std::string::npos) break;
+    start = end + 1;
+    ++line;
+  }
+  return 0;
+}
+
+// yaml-cpp's messages, in wiresim's words where it has a better one.
+DiagramError YamlError(const YAML::Exception& e, const std::string& text,
+                       const std::string& file_name) {
+  SourceLoc loc{file_name, e.mark.is_null() ? 1 : e.mark.line + 1,
+                e.mark.is_null() ? 1 : e.mark.column + 1};
+  if (int tab_line = LineWithTabIndentation(text, loc.line); tab_line > 0)
+    return DiagramError({file_name, tab_line, 1},
+                        "a tab in the indentation: YAML indents with spaces only");
+  return DiagramError(loc, "malformed YAML: " + e.msg);
+}
+
+}  // namespace
+
 YNode ParseYaml(const std::string& text, const std::string& file_name) {
+  RejectNulBytes(text, file_name);
   std::istringstream in(text);
   TreeBuilder builder(file_name);
   try {
@@ -218,19 +328,12 @@ YNode ParseYaml(const std::string& text, const std::string& file_name) {
         {file_name, e.mark.line + 1, e.mark.column + 1},
         "YAML nested too deeply (more than " + std::to_string(e.depth()) + " levels)");
   } catch (const YAML::Exception& e) {
-    SourceLoc loc{file_name, e.mark.is_null() ? 1 : e.mark.line + 1,
-                  e.mark.is_null() ? 1 : e.mark.column + 1};
-    throw DiagramError(loc, "malformed YAML: " + e.msg);
+    throw YamlError(e, text, file_name);
   }
 }
 
 YNode ParseYamlFile(const std::string& path, const SourceLoc& referenced_from) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw DiagramError(referenced_from, "cannot open file '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw DiagramError(referenced_from, "cannot read file '" + path + "'");
-  return ParseYaml(text.str(), path);
+  return ParseYaml(ReadDiagramText(path, referenced_from), path);
 }
 
 }  // namespace wiresim

@@ -6,6 +6,7 @@
 // apart from plain ones (a quoted "300" is text, a plain 300 a number).
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -68,6 +69,14 @@ class YNode {
 // Parses one YAML document. Errors (malformed YAML, duplicate keys, several documents) are
 // DiagramErrors located in `file_name`. An empty document gives a null node.
 YNode ParseYaml(const std::string& text, const std::string& file_name);
+
+// The largest diagram file read (a larger one is an error before it is read).
+constexpr std::uintmax_t kMaxFileBytes = 64u << 20;
+
+// Reads a diagram file whole: a regular file of at most kMaxFileBytes. Anything else (missing,
+// a directory, a device such as /dev/zero, a FIFO, a symlink loop, too big) is a DiagramError
+// at `referenced_from` that says why.
+std::string ReadDiagramText(const std::string& path, const SourceLoc& referenced_from);
 
 // Reads and parses a file; a missing or unreadable file is a DiagramError at `referenced_from`.
 YNode ParseYamlFile(const std::string& path, const SourceLoc& referenced_from);

@@ -184,7 +184,9 @@ TEST_P(Interrupt, LongRunStopsWithCompleteRowsAndExit128PlusSignal) {
   EXPECT_LT(LastTime(dir + "/out/scope.csv"), 1e6);
 }
 
-INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM));
+// SIGHUP (a closed terminal or ssh session) is handled as SIGTERM: it used to kill the run
+// outright, losing the buffered rows.
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupt, ::testing::Values(SIGINT, SIGTERM, SIGHUP));
 
 // ---- output that cannot be written ----
 
@@ -208,15 +210,24 @@ TEST(OutputErrors, ScopeFileThatIsADirectoryIsReportedBeforeTheRun) {
   EXPECT_NE(r.err.find("cannot write"), std::string::npos) << r.err;
 }
 
-TEST(OutputErrors, FullDeviceForTheHeaderIsReportedBeforeTheRun) {
-  if (!std::filesystem::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
+TEST(OutputErrors, HeaderThatCannotBeWrittenIsReportedBeforeTheRun) {
+  // A file size limit of one 512-byte block (SIGXFSZ ignored, so write() fails with EFBIG) and a
+  // header of 300 columns, about 2 KB: the staged CSV's header cannot be written, the message
+  // can. (A symlink to /dev/full no longer tests this: the CSV is written under a temporary
+  // name and renamed over whatever DIR/scope.csv was.)
   std::string dir = TempDir();
-  std::string path = Write(dir, "blowup.yaml", WithSolver("bdf"));
-  std::filesystem::create_directories(dir + "/out");
-  std::filesystem::create_symlink("/dev/full", dir + "/out/scope.csv");
-  auto r = RunCli("run '" + path + "' -o '" + dir + "/out'");
+  std::string path = Write(dir, "wide.yaml", R"(wiresim: 1
+blocks:
+  c: {type: UniformNoise, width: 300}
+  scope: {type: Scope, inputs: [c]}
+connections:
+  - c -> scope.c
+)");
+  auto r = Shell("trap \"\" XFSZ; ulimit -f 1; exec \"$W\" run " + path + " -o " + dir + "/out");
   EXPECT_EQ(r.exit_status, 2) << r.err;
-  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/scope.csv"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/.scope.csv.partial"));
 }
 
 TEST(OutputErrors, WriteErrorMidRunExitsOneAndKeepsWholeRows) {

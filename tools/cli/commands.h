@@ -16,8 +16,11 @@ struct RunArgs {
   std::string diagram;
   std::string output_dir = "out";
   std::vector<std::string> sets;
-  std::optional<double> stop_time, rel_tol, abs_tol;
+  // Simulation settings as written on the command line, each read like the file's
+  // simulation key of the same name (a YAML value: a number, .inf, an expression).
+  std::optional<std::string> start_time, stop_time, rel_tol, abs_tol, max_step, output_interval;
   std::optional<std::string> solver;
+  bool events = false;
   bool quiet = false;
   bool plot = false;  // then `wiresim plot` on the output directory
 };
@@ -52,5 +55,10 @@ int Sweep(const SweepArgs& args);
 
 // Prints a DiagramError as FILE:LINE:COL: error: MESSAGE and returns 2.
 int ReportDiagramError(const std::exception& e);
+
+// The process-wide guards of main(): descriptors 0-2 open, the descriptor limit raised.
+void PrepareProcess();
+// Flushes stdout; a write error (a full disk, a closed pipe) is reported and gives status 1.
+int CheckStdout(int status);
 
 }  // namespace wiresim::cli

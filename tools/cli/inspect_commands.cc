@@ -26,6 +26,27 @@ std::unique_ptr<CompiledDiagram> CompileOrReport(const std::string& diagram,
   }
 }
 
+// A DOT string literal: `text` between double quotes with every quote, backslash and line
+// break escaped, so that no name (a diagram's `name:` is free text) can close the string and
+// inject nodes or attributes (Graphviz's image= and shapefile= read local files), nor use
+// Graphviz's own label escapes (\N, \G, \l).
+std::string Dot(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r' || c == '\0') {
+      out += ' ';
+    } else {
+      out += c;
+    }
+  }
+  return out + '"';
+}
+
 std::string Widths(const CompiledDiagram& cd, int b) {
   const Block& block = *cd.flat.blocks[b].block;
   std::ostringstream s;
@@ -88,8 +109,8 @@ int Check(const std::string& diagram, const std::vector<std::string>& sets) {
 std::string DiagramDot(const CompiledDiagram& compiled) {
   const CompiledDiagram* cd = &compiled;
   std::ostringstream dot;
-  dot << "digraph \"" << cd->flat.name
-      << "\" {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
+  dot << "digraph " << Dot(cd->flat.name)
+      << " {\n  rankdir=LR;\n  node [shape=box, fontname=\"Helvetica\"];\n";
   // Blocks grouped by the subsystem that holds them.
   std::map<std::string, std::vector<int>> by_parent;
   for (size_t b = 0; b < cd->flat.blocks.size(); ++b) {
@@ -102,7 +123,7 @@ std::string DiagramDot(const CompiledDiagram& compiled) {
   for (const auto& [parent, blocks] : by_parent) {
     std::string indent = "  ";
     if (!parent.empty()) {
-      dot << "  subgraph cluster_" << cluster++ << " {\n    label=\"" << parent << "\";\n";
+      dot << "  subgraph cluster_" << cluster++ << " {\n    label=" << Dot(parent) << ";\n";
       indent = "    ";
     }
     for (int b : blocks) {
@@ -110,20 +131,19 @@ std::string DiagramDot(const CompiledDiagram& compiled) {
       bool in_loop = false;
       for (const AlgebraicLoop& l : cd->loops)
         for (int m : l.order) in_loop = in_loop || m == b;
-      dot << indent << "\"" << fb.name << "\" [label=\"" << fb.name << "\\n"
-          << fb.type << "\"" << (in_loop ? ", color=red" : "") << "];\n";
+      dot << indent << Dot(fb.name) << " [label=" << Dot(fb.name + "\n" + fb.type)
+          << (in_loop ? ", color=red" : "") << "];\n";
     }
     if (!parent.empty()) dot << "  }\n";
   }
   for (const FlatEdge& e : cd->flat.edges) {
     const Block& src = *cd->flat.blocks[e.src_block].block;
     const Block& dst = *cd->flat.blocks[e.dst_block].block;
-    dot << "  \"" << cd->flat.blocks[e.src_block].name << "\" -> \""
-        << cd->flat.blocks[e.dst_block].name << "\" [label=\"" << src.outputs()[e.src_port].name
-        << " -> " << dst.inputs()[e.dst_port].name;
+    std::string label = src.outputs()[e.src_port].name + " -> " + dst.inputs()[e.dst_port].name;
     int w = src.outputs()[e.src_port].width;
-    if (w > 1) dot << " [" << w << "]";
-    dot << "\"];\n";
+    if (w > 1) label += " [" + std::to_string(w) + "]";
+    dot << "  " << Dot(cd->flat.blocks[e.src_block].name) << " -> "
+        << Dot(cd->flat.blocks[e.dst_block].name) << " [label=" << Dot(label) << "];\n";
   }
   dot << "}\n";
   return dot.str();

@@ -2,24 +2,54 @@
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <new>
 
+#include "engine/diagnostics.h"
 #include "tools/cli/commands.h"
 
 namespace {
 
+#ifndef WIRESIM_VERSION
+#define WIRESIM_VERSION "unknown"
+#endif
+
 constexpr const char* kFooter = R"(Examples:
   wiresim run diagrams/fig5_nominal.yaml -o out
   wiresim run model.yaml --set Kp=3 --set 'den=[1, 3]' --stop-time 20
+  wiresim run model.yaml --start-time 5 --max-step .inf --output-interval 1e-3 --events
   wiresim check model.yaml      wiresim blocks PID      wiresim graph model.yaml | dot -Tpng
 
-Exit status: 0 success, 1 the simulation failed, 2 the diagram or command line is invalid.)";
+Exit status: 0 success, 1 the simulation failed (or its output could not be written),
+2 the diagram or command line is invalid, 128+N stopped by signal N.)";
+
+// Runs the chosen subcommand; every exception ends here as a message, never as an abort.
+template <class Command>
+int Guarded(Command command) {
+  using namespace wiresim;
+  try {
+    return command();
+  } catch (const DiagramError& e) {
+    return cli::ReportDiagramError(e);
+  } catch (const std::bad_alloc&) {
+    std::cerr << "wiresim: error: out of memory\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "wiresim: error: " << e.what() << "\n";
+    return 2;
+  } catch (...) {
+    std::cerr << "wiresim: error: unexpected failure\n";
+    return 2;
+  }
+}
 
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace wiresim::cli;
+  PrepareProcess();
   CLI::App app{"wiresim: a block-diagram simulation engine. Diagrams are YAML; Scopes write CSV."};
   app.footer(kFooter);
+  app.set_version_flag("--version", "wiresim " WIRESIM_VERSION);
   app.require_subcommand(1);
 
   RunArgs run_args;
@@ -27,10 +57,16 @@ int main(int argc, char** argv) {
   run->add_option("diagram", run_args.diagram, "the diagram file")->required();
   run->add_option("-o,--output", run_args.output_dir, "output directory (default out)");
   run->add_option("--set", run_args.sets, "NAME=VALUE or BLOCK.PARAM=VALUE (VALUE is YAML)");
+  run->add_option("--start-time", run_args.start_time, "override simulation.start_time");
   run->add_option("--stop-time", run_args.stop_time, "override simulation.stop_time");
   run->add_option("--solver", run_args.solver, "bdf | adams | rk4 | euler");
   run->add_option("--rel-tol", run_args.rel_tol, "override simulation.rel_tol");
   run->add_option("--abs-tol", run_args.abs_tol, "override simulation.abs_tol");
+  run->add_option("--max-step", run_args.max_step,
+                  "override simulation.max_step (auto, a number, or .inf for unbounded)");
+  run->add_option("--output-interval", run_args.output_interval,
+                  "override simulation.output_interval");
+  run->add_flag("--events", run_args.events, "also write DIR/events.csv");
   run->add_flag("-q,--quiet", run_args.quiet, "no progress bar, no summary");
   run->add_flag("--plot", run_args.plot, "then draw every Scope CSV (as wiresim plot DIR)");
 
@@ -98,20 +134,23 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return CheckStdout(app.exit(e));
   } catch (const CLI::ParseError& e) {
     std::cerr << "wiresim: error: " << e.what() << "\n(run 'wiresim --help' for usage)\n";
     return 2;
   }
 
-  if (run->parsed()) return Run(run_args);
-  if (check->parsed()) return Check(diagram, sets);
-  if (graph->parsed()) return Graph(diagram, sets);
-  if (blocks->parsed()) return Blocks(type, markdown);
-  if (linearize->parsed()) return Linearize(diagram, sets, tf);
-  if (lqr->parsed()) return Lqr(lqr_args);
-  if (schema->parsed()) return Schema(sweep_schema);
-  if (plot->parsed()) return Plot(run_dir);
-  if (report->parsed()) return Report(run_dir, report_diagram);
-  if (sweep->parsed()) return Sweep(sweep_args);
-  return 2;
+  int status = 2;
+  if (run->parsed()) status = Guarded([&] { return Run(run_args); });
+  if (check->parsed()) status = Guarded([&] { return Check(diagram, sets); });
+  if (graph->parsed()) status = Guarded([&] { return Graph(diagram, sets); });
+  if (blocks->parsed()) status = Guarded([&] { return Blocks(type, markdown); });
+  if (linearize->parsed()) status = Guarded([&] { return Linearize(diagram, sets, tf); });
+  if (lqr->parsed()) status = Guarded([&] { return Lqr(lqr_args); });
+  if (schema->parsed()) status = Guarded([&] { return Schema(sweep_schema); });
+  if (plot->parsed()) status = Guarded([&] { return Plot(run_dir); });
+  if (report->parsed()) status = Guarded([&] { return Report(run_dir, report_diagram); });
+  if (sweep->parsed()) status = Guarded([&] { return Sweep(sweep_args); });
+  return CheckStdout(status);
 }

@@ -8,6 +8,8 @@
 #include <new>
 
 #include "engine/compiler.h"
+#include "engine/expression.h"
+#include "engine/output_folder.h"
 #include "engine/simulator.h"
 #include "engine/value.h"
 #include "tools/cli/commands.h"
@@ -17,7 +19,72 @@ namespace wiresim::cli {
 namespace {
 
 volatile std::sig_atomic_t g_interrupt = 0;
-extern "C" void OnSignal(int sig) { g_interrupt = sig; }
+
+// The first SIGINT, SIGTERM or SIGHUP (a closed terminal or ssh session) asks the run to stop
+// at the next step and keep its rows; a second one ends the process at once, by the signal.
+extern "C" void OnSignal(int sig) {
+  if (g_interrupt != 0) {
+    constexpr char kMessage[] =
+        "\nwiresim: stopped at once; the previous CSVs are untouched, this run's rows are in "
+        "DIR/.NAME.csv.partial\n";
+    ssize_t ignored = ::write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+    (void)ignored;
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+    return;
+  }
+  g_interrupt = sig;
+}
+
+void HandleStopSignals() {
+  struct sigaction action {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &action, nullptr);
+}
+
+// A command-line setting, read exactly as the file's simulation key of the same name: the text
+// is a YAML value (a number, .inf, an expression), checked by the same rules.
+void ApplySetting(const std::optional<std::string>& text, const char* flag, const char* key,
+                  SimulationSettings* s) {
+  if (!text) return;
+  SourceLoc loc{std::string("command line (") + flag + ")", 0, 0};
+  SimulationSettings read;
+  try {
+    YNode value = ParseYaml(*text, loc.file);
+    if (value.is_null()) throw DiagramError(loc, std::string(flag) + " needs a value");
+    YNode mapping = YNode::Mapping(loc);
+    mapping.Insert(YNode::Scalar(key, false, loc), std::move(value));
+    read = ReadSimulationSettings(&mapping, Workspace(), loc);
+  } catch (const DiagramError& e) {
+    throw DiagramError(loc, e.message());  // a line and column of the option's text say nothing
+  }
+  const std::string k = key;
+  if (k == "start_time") s->start_time = read.start_time;
+  if (k == "stop_time") s->stop_time = read.stop_time;
+  if (k == "rel_tol") s->rel_tol = read.rel_tol;
+  if (k == "abs_tol") s->abs_tol = read.abs_tol;
+  if (k == "max_step") s->max_step = read.max_step;
+  if (k == "output_interval") s->output_interval = read.output_interval;
+}
+
+// Applies the command line's settings; returns where an error about them is to be located.
+SourceLoc ApplyCommandLineSettings(const RunArgs& args, SimulationSettings* s) {
+  ApplySetting(args.start_time, "--start-time", "start_time", s);
+  ApplySetting(args.stop_time, "--stop-time", "stop_time", s);
+  ApplySetting(args.rel_tol, "--rel-tol", "rel_tol", s);
+  ApplySetting(args.abs_tol, "--abs-tol", "abs_tol", s);
+  ApplySetting(args.max_step, "--max-step", "max_step", s);
+  ApplySetting(args.output_interval, "--output-interval", "output_interval", s);
+  SourceLoc cli{"command line", 0, 0};
+  if (args.solver && !ParseSolverName(*args.solver, &s->solver))
+    throw DiagramError(cli,
+                       "unknown solver '" + *args.solver + "' (known: bdf, adams, rk4, euler)");
+  if (args.events) throw DiagramError(cli, "--events: events.csv is not written by this build yet");
+  bool any = args.start_time || args.stop_time || args.rel_tol || args.abs_tol || args.max_step ||
+             args.output_interval || args.solver;
+  return any ? cli : s->loc;
+}
 
 // A progress bar on stderr, redrawn at most ten times a second.
 class ProgressBar {
@@ -51,6 +118,7 @@ int ReportDiagramError(const std::exception& e) {
 }
 
 int Run(const RunArgs& args) {
+  std::shared_ptr<OutputFolderLock> folder_lock;
   std::unique_ptr<CompiledDiagram> cd;
   std::unique_ptr<Simulator> sim;
   std::unique_ptr<ProgressBar> bar;
@@ -61,20 +129,10 @@ int Run(const RunArgs& args) {
     options.sets = args.sets;
     cd = CompileDiagramFile(args.diagram, options);
     SimulationSettings& s = cd->mutable_settings();
-    SourceLoc cli{"command line", 0, 0};
-    if (args.stop_time) s.stop_time = *args.stop_time;
-    if (args.rel_tol) {
-      if (!(*args.rel_tol > 0)) throw DiagramError(cli, "--rel-tol must be positive");
-      s.rel_tol = *args.rel_tol;
-    }
-    if (args.abs_tol) {
-      if (!(*args.abs_tol > 0)) throw DiagramError(cli, "--abs-tol must be positive");
-      s.abs_tol = *args.abs_tol;
-    }
-    if (args.solver && !ParseSolverName(*args.solver, &s.solver))
-      throw DiagramError(cli,
-                         "unknown solver '" + *args.solver + "' (known: bdf, adams, rk4, euler)");
-    ValidateSettings(s, args.stop_time ? cli : s.loc);
+    ValidateSettings(s, ApplyCommandLineSettings(args, &s));
+    // Held until the process ends (the run record is written after the run): the recorder
+    // shares it.
+    folder_lock = OutputFolderLock::Acquire(args.output_dir);
     RunOptions run;
     run.output_dir = args.output_dir;
     run.interrupt = &g_interrupt;
@@ -93,8 +151,7 @@ int Run(const RunArgs& args) {
     return 2;
   }
 
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
+  HandleStopSignals();
   auto wall_start = std::chrono::steady_clock::now();
   int status = 0;
   SimulationStats stats;
@@ -111,6 +168,10 @@ int Run(const RunArgs& args) {
     std::cerr << "wiresim: interrupted at t = " << FormatDouble(e.time_sec())
               << "; the rows reached are on disk\n";
     return 128 + e.signal();
+  } catch (const std::bad_alloc&) {
+    status = 1;
+    failure = "out of memory";
+    fail_time = last_time;
   } catch (const std::exception& e) {
     status = 1;
     failure = e.what();
