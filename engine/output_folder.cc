@@ -90,6 +90,10 @@ OutputFolderLock::~OutputFolderLock() {
     std::lock_guard<std::mutex> guard(LocksMutex());
     if (auto it = Held().find(key_); it != Held().end() && it->second.expired()) Held().erase(it);
   }
+  // Empty again, so that the folder's content after a run does not depend on a pid.
+  if (::ftruncate(fd_, 0) != 0) {
+    // Harmless: the next holder rewrites it.
+  }
   ::close(fd_);  // releases the flock
 }
 

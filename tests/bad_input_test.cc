@@ -41,7 +41,7 @@ TEST(BoundedInput, DevicesFifosAndDirectoriesAreLocatedErrorsAtTheSubsystem) {
   };
   for (const auto& [file, why] : cases) {
     std::string path = Write(dir, "top.yaml", SubsystemOf(file));
-    // `timeout`: before, /dev/zero was read until memory ran out and a FIFO blocked forever.
+    // Before, /dev/zero was read until memory ran out and a FIFO blocked forever.
     auto r = RunCli("check '" + path + "'");
     EXPECT_EQ(r.exit_status, 2) << file;
     EXPECT_EQ(r.err.rfind(path + ":3:32: error: cannot read file '", 0), 0u) << r.err;

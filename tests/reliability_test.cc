@@ -248,15 +248,16 @@ TEST(Stdout, VersionIsTheProjectVersion) {
 
 #if !defined(__SANITIZE_ADDRESS__)
 TEST(Exceptions, OutOfMemoryInCheckIsAMessageNotAnAbort) {
-  // A 4-million-number table under a 300 MB address-space limit.
+  // A 300,000-number table under a 40 MB address-space limit: a std::bad_alloc somewhere in
+  // the loader. Before, check, graph and linearize aborted (SIGABRT, exit 134).
   std::string dir = TempDir();
   std::string text =
       "wiresim: 1\nblocks:\n  t: {type: Terminator}\n  c:\n    type: Constant\n    value: [";
-  for (int i = 0; i < 4000000; ++i) text += i ? ",1" : "1";
+  for (int i = 0; i < 300000; ++i) text += i ? ",1" : "1";
   text += "]\nconnections: [c -> t]\n";
   std::string path = Write(dir, "big.yaml", text);
   for (const char* command : {"check", "graph", "linearize"}) {
-    auto r = Shell(std::string("ulimit -v 300000; exec \"$W\" ") + command + " " + path);
+    auto r = Shell(std::string("ulimit -v 40000; exec \"$W\" ") + command + " " + path);
     EXPECT_TRUE(r.exit_status == 0 || r.exit_status == 2) << command << " " << r.exit_status;
     if (r.exit_status == 2) {
       EXPECT_NE(r.err.find("out of memory"), std::string::npos) << r.err;
