@@ -64,7 +64,10 @@ void ApplySetting(const std::optional<std::string>& text, const char* flag, cons
   if (k == "stop_time") s->stop_time = read.stop_time;
   if (k == "rel_tol") s->rel_tol = read.rel_tol;
   if (k == "abs_tol") s->abs_tol = read.abs_tol;
-  if (k == "max_step") s->max_step = read.max_step;
+  if (k == "max_step") {
+    s->max_step_auto = read.max_step_auto;
+    s->max_step = read.max_step;
+  }
   if (k == "output_interval") s->output_interval = read.output_interval;
 }
 
@@ -194,6 +197,7 @@ int Run(const RunArgs& args) {
               << " s wall; " << sim->output_files().size() << " CSV file"
               << (sim->output_files().size() == 1 ? "" : "s") << " in " << args.output_dir << "\n";
   }
+  sim.reset();  // the recorder renames the CSVs into place
   return args.plot ? Plot(args.output_dir) : 0;
 }
 
