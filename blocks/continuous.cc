@@ -25,6 +25,7 @@
 #include "engine/block.h"
 #include "engine/block_registry.h"
 #include "engine/params.h"
+#include "engine/signal_history.h"
 #include "engine/value.h"
 
 namespace wiresim {
@@ -823,26 +824,35 @@ BlockTypeInfo Pid2DofInfo() {
 //   in (inherited; not feedthrough unless delay = 0) -> [ y(t) = u(t - delay) ] -> out (same;
 //   width of `initial` if a vector; width 1 when nothing else decides)
 //
-// The past of the input is kept as (t, u) entries recorded in CompleteMajorStep, and read back
-// with linear interpolation. The solver never steps further than the delay, so every value it
-// asks for lies in the recorded past, or (within one step) just beyond its end, where the last
-// two entries are extrapolated. The solver may also evaluate up to one step before the last
-// entry, so the history keeps a window of two delays and is pruned beyond it: its length is
-// bounded by the delay over the step size, not by the length of the run.
+// The past of the input is a SignalHistory: sampled inside every accepted step from the
+// solver's interpolated state (SampleHistory, as densely as the tolerances need), and at every
+// major step, and read back with a degree-5 interpolation that never crosses an event's jump.
+// The solver never steps further than the delay, so every value it asks for lies in the
+// recorded past. Memory: samples older than the delay needs are dropped at every major step,
+// and a history that would still outgrow kMaxHistoryDoubles fails the run, naming the block.
+//
+// A delay line in a loop (x' = -x(t - T)) carries the start's discontinuity forward: a jump in
+// the first derivative at t0 is one in the second at t0 + T, in the third at t0 + 2T, and so
+// on. The block makes the first kPropagatedEvents of those instants time events, so the solver
+// lands on them and restarts there rather than stepping over a kink its error test cannot see.
 
 std::atomic<std::size_t> g_peak_history{0};
+std::atomic<std::size_t> g_history_limit_for_testing{0};
+constexpr std::size_t kMaxHistoryDoubles = std::size_t{1} << 25;  // 256 MiB per block
+constexpr int kPropagatedEvents = 6;
 
 class TransportDelay : public Block {
  public:
-  explicit TransportDelay(const BlockParams& p) : delay_(p.Scalar("delay")) {
-    if (!(delay_ >= 0))
-      throw ParamError("delay", "a delay must not be negative, got " + Fmt(delay_));
+  explicit TransportDelay(const BlockParams& p) : name_(p.block_name()), delay_(p.Scalar("delay")) {
+    if (!(delay_ >= 0) || !std::isfinite(delay_))
+      throw ParamError("delay", "a delay must be finite and not negative, got " + Fmt(delay_));
     initial_ = ScalarOrVector(p, "initial", &scalar_initial_);
     DeclareInput("in", kInheritedWidth, /*direct_feedthrough=*/delay_ == 0);
     DeclareOutput("out", scalar_initial_ ? kInheritedWidth : static_cast<int>(initial_.size()));
     if (delay_ > 0) {
       DeclareSampleTime(SampleTime::Continuous());
       DeclareMaxStep(delay_);
+      DeclareHistory();
     }
   }
 
@@ -857,13 +867,14 @@ class TransportDelay : public Block {
   void Setup() override {
     width_ = ResolvedWidth(*this, "TransportDelay");
     if (scalar_initial_) initial_ = Eigen::VectorXd::Constant(width_, initial_[0]);
-    Reserve(64);
   }
 
   void Start(Context& ctx) override {
-    head_ = 0;
-    size_ = 0;
+    const std::size_t limit = g_history_limit_for_testing.load();
+    history_ = std::make_unique<SignalHistory>(width_, limit ? limit : kMaxHistoryDoubles);
     start_ = ctx.time();
+    // Until the samples tell (SuggestSpacing needs seven in a run), 64 per delay.
+    spacing_ = delay_ / 64;
   }
 
   void CalcOutputs(Context& ctx) override {
@@ -874,116 +885,72 @@ class TransportDelay : public Block {
       return;
     }
     const double t = ctx.time();
-    if (t < start_ + delay_ || size_ == 0) {
+    if (t < start_ + delay_ || history_->empty()) {
       std::copy(initial_.data(), initial_.data() + width_, y.begin());
       return;
     }
-    Lookup(std::max(t - delay_, start_), y);
+    history_->Lookup(std::max(t - delay_, start_), y);
   }
+
+  void SampleHistory(Context& ctx) override { Append(ctx); }
 
   void CompleteMajorStep(Context& ctx) override {
-    if (delay_ > 0) Record(ctx.time(), ctx.input(0));
+    if (delay_ == 0) return;
+    Append(ctx);
+    if (ctx.is_event()) Guard(ctx, [&] { history_->MarkBreak(); });  // the input may kink here
+    // Later lookups ask for t' - delay with t' >= now.
+    history_->DropBefore(ctx.time() - delay_);
   }
+
+  double HistorySpacing() const override { return spacing_; }
 
   double NextTimeEvent(const Context& ctx) const override {
-    // The output jumps from `initial` to u(start) at start + delay.
-    return delay_ > 0 && ctx.time() < start_ + delay_ ? start_ + delay_ : kInfinity;
+    if (delay_ == 0) return kInfinity;
+    // The output jumps from `initial` to u(start) at start + delay; the instants after it
+    // carry the start's discontinuity to higher derivatives.
+    const double t = ctx.time();
+    const double resolution = 256 * 2.220446049250313e-16 * std::max(1.0, std::abs(t));
+    for (int k = 1; k <= kPropagatedEvents; ++k) {
+      const double tk = start_ + k * delay_;
+      if (tk > t + resolution) return tk;
+    }
+    return kInfinity;
   }
-
-  std::size_t history_size() const { return size_; }
 
  private:
-  double& time_at(std::size_t k) { return times_[(head_ + k) % capacity_]; }
-  double time_at(std::size_t k) const { return times_[(head_ + k) % capacity_]; }
-  double* value_at(std::size_t k) { return &values_[((head_ + k) % capacity_) * width_]; }
-  const double* value_at(std::size_t k) const {
-    return &values_[((head_ + k) % capacity_) * width_];
-  }
-
-  void Reserve(std::size_t capacity) {
-    std::vector<double> times(capacity), values(capacity * width_);
-    for (std::size_t k = 0; k < size_; ++k) {
-      times[k] = time_at(k);
-      std::copy(value_at(k), value_at(k) + width_, &values[k * width_]);
-    }
-    times_.swap(times);
-    values_.swap(values);
-    capacity_ = capacity;
-    head_ = 0;
-  }
-
-  void Record(double t, std::span<const double> u) {
-    const bool broadcast = u.size() == 1;
-    // A step back in time (the run went back): forget what lies after it.
-    while (size_ > 0 && time_at(size_ - 1) > t) --size_;
-    if (size_ > 0 && time_at(size_ - 1) == t) {
-      const double* last = value_at(size_ - 1);
-      bool same = true;
-      for (int i = 0; i < width_; ++i) same &= last[i] == u[broadcast ? 0 : i];
-      if (same) return;
-      // Several events at one instant: keep the value before and the latest value after.
-      if (size_ >= 2 && time_at(size_ - 2) == t) --size_;
-    }
-    if (size_ == capacity_) Reserve(2 * capacity_);
-    time_at(size_) = t;
-    double* slot = value_at(size_);
-    for (int i = 0; i < width_; ++i) slot[i] = u[broadcast ? 0 : i];
-    ++size_;
-    // Keep one entry at or before t - 2 delay (a bracket for the oldest time still asked for).
-    const double horizon = t - 2 * delay_;
-    while (size_ >= 2 && time_at(1) <= horizon) {
-      head_ = (head_ + 1) % capacity_;
-      --size_;
-    }
+  void Append(Context& ctx) {
+    Guard(ctx,
+          [&] { history_->Append(ctx.time(), ctx.input(0), std::min(spacing_, delay_ / 16) / 4); });
+    const double suggested = history_->SuggestSpacing(ctx.rel_tol(), ctx.abs_tol());
+    if (suggested > 0) spacing_ = suggested;
     std::size_t peak = g_peak_history.load(std::memory_order_relaxed);
-    while (size_ > peak && !g_peak_history.compare_exchange_weak(peak, size_)) {
+    const std::size_t size = history_->size();
+    while (size > peak && !g_peak_history.compare_exchange_weak(peak, size)) {
     }
   }
 
-  // u(tau): linear interpolation; before the first entry its value; beyond the last, the last
-  // two entries extrapolated by at most their own spacing.
-  void Lookup(double tau, std::span<double> y) const {
-    // k: the last entry with time <= tau (right-continuous at a jump).
-    std::size_t lo = 0, hi = size_;
-    while (lo < hi) {
-      std::size_t mid = (lo + hi) / 2;
-      if (time_at(mid) <= tau) {
-        lo = mid + 1;
-      } else {
-        hi = mid;
-      }
+  // Runs f, turning a history past its limit into a run-time error naming the block.
+  template <class F>
+  void Guard(const Context& ctx, F&& f) {
+    try {
+      f();
+    } catch (const HistoryLimitError& e) {
+      throw SimulationError(
+          ctx.time(), "block '" + name_ + "': " + e.what() + " (a TransportDelay keeps the last " +
+                          Fmt(delay_) + " s of its input of width " + std::to_string(width_) +
+                          ", sampled inside every solver step: a shorter delay, or a "
+                          "diagram the solver can take larger steps in, needs less)");
     }
-    if (lo == 0) {
-      std::copy(value_at(0), value_at(0) + width_, y.begin());
-      return;
-    }
-    const std::size_t k = lo - 1;
-    std::size_t k0 = k, k1 = k + 1;
-    double frac;
-    if (k + 1 < size_) {
-      frac = (tau - time_at(k)) / (time_at(k + 1) - time_at(k));
-    } else if (k >= 1 && time_at(k) > time_at(k - 1) && tau > time_at(k)) {
-      k0 = k - 1;
-      k1 = k;
-      const double dt = time_at(k) - time_at(k - 1);
-      frac = 1 + std::min((tau - time_at(k)) / dt, 1.0);
-    } else {
-      std::copy(value_at(k), value_at(k) + width_, y.begin());
-      return;
-    }
-    const double* a = value_at(k0);
-    const double* b = value_at(k1);
-    for (int i = 0; i < width_; ++i) y[i] = a[i] + frac * (b[i] - a[i]);
   }
 
+  std::string name_;
   double delay_;
   Eigen::VectorXd initial_;
   bool scalar_initial_ = true;
   int width_ = 0;
   double start_ = 0;
-  // The history, a ring buffer of capacity_ entries: times_[k], values_[k * width_ ...].
-  std::vector<double> times_, values_;
-  std::size_t capacity_ = 0, head_ = 0, size_ = 0;
+  double spacing_ = kInfinity;
+  std::unique_ptr<SignalHistory> history_;
 };
 
 BlockTypeInfo TransportDelayInfo() {
@@ -992,10 +959,14 @@ BlockTypeInfo TransportDelayInfo() {
   info.family = "Continuous";
   info.description =
       "y(t) = u(t - delay), and `initial` before t = start + delay (that instant is a time "
-      "event). The input's past is recorded at every major step and interpolated linearly; the "
-      "variable-step solvers never step further than the delay, and the history covers two "
-      "delays, so its memory is bounded by the delay, not by the run. The input is not direct "
-      "feedthrough (delay 0 is a pass-through, which is). Elementwise on vectors.";
+      "event, as are start + k*delay for k = 2..6, where a delay in a loop carries the start's "
+      "discontinuity to higher derivatives). The input's past is sampled inside every solver "
+      "step from the solver's interpolated state, as densely as the tolerances need, and "
+      "interpolated with degree 5 between those samples (never across an event's jump); the "
+      "variable-step solvers never step further than the delay. The history keeps what the last "
+      "delay needs, so its memory is bounded by the delay, not by the run; a history that would "
+      "exceed 256 MiB fails the run. The input is not direct feedthrough (delay 0 is a "
+      "pass-through, which is). Elementwise on vectors.";
   info.params = {
       {"delay", ParamKind::kScalar, "", true, "s", "the delay, >= 0", false},
       {"initial", ParamKind::kNumeric, "0", false, "",
@@ -1011,6 +982,9 @@ BlockTypeInfo TransportDelayInfo() {
 
 std::size_t TransportDelayPeakHistoryForTesting() { return g_peak_history.load(); }
 void ResetTransportDelayPeakHistoryForTesting() { g_peak_history.store(0); }
+void SetTransportDelayHistoryLimitForTesting(std::size_t max_doubles) {
+  g_history_limit_for_testing.store(max_doubles);
+}
 
 WIRESIM_REGISTER_BLOCK(IntegratorInfo);
 WIRESIM_REGISTER_BLOCK(TransferFcnInfo);

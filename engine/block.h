@@ -13,6 +13,9 @@
 //   HandleZeroCrossing  when the solver located a root of one of this block's functions
 //   OnSampleHit / UpdateDiscrete  discrete blocks, at their sample hits, before and after outputs
 //   CompleteMajorStep  after every accepted step and event (history for delays)
+//   SampleHistory  blocks that DeclareHistory(): at points inside each accepted step (from the
+//                  solver's interpolated state, modes frozen) and at its end, before the
+//                  step's CompleteMajorStep; HistorySpacing says how dense the block wants them
 //   NextTimeEvent    the next instant the solver must land on exactly
 //
 // At a located zero crossing the engine calls HandleZeroCrossing first, then a major output
@@ -82,6 +85,9 @@ class Context {
   double time() const;
   // True at major steps (step completions and events); false while the solver evaluates.
   bool is_major_step() const;
+  // True in the major pass at an event (a time event, a located zero crossing, the start),
+  // where signals may jump or kink: a history must not interpolate across it.
+  bool is_event() const;
   // True during the output pass of this block's own sample hit (discrete blocks only).
   bool is_sample_hit() const;
 
@@ -100,6 +106,10 @@ class Context {
   std::span<double> mutable_state() const;
   // In CalcDerivatives: where the derivatives go.
   std::span<double> derivatives() const;
+
+  // The variable-step solvers' tolerances (a history kept to the accuracy of the integration).
+  double rel_tol() const;
+  double abs_tol() const;
 
   // Ends the run at the current instant; `failure` makes the exit status 1.
   void RequestStop(bool failure, const std::string& message) const;
@@ -183,6 +193,12 @@ class Block {
   virtual void CompleteMajorStep(Context& /*ctx*/) {}
   // The next instant strictly after ctx.time() the solver must land on, or kInfinity.
   virtual double NextTimeEvent(const Context& /*ctx*/) const { return kInfinity; }
+  // Blocks that DeclareHistory(): record the inputs at ctx.time(), a point of the step just
+  // accepted (outputs computed with frozen modes, ctx.is_major_step() false). The points of one
+  // step come in time order, the step's end last.
+  virtual void SampleHistory(Context& /*ctx*/) {}
+  // The spacing of those points the block wants in the next step, in seconds (kInfinity: any).
+  virtual double HistorySpacing() const { return kInfinity; }
 
   // ---- what the block declared (read by the engine) ----
   const std::vector<InputPort>& inputs() const { return inputs_; }
@@ -196,6 +212,7 @@ class Block {
   bool records_inputs() const { return record_decimation_ > 0; }
   int record_decimation() const { return record_decimation_; }
   double max_step_sec() const { return max_step_sec_; }
+  bool keeps_history() const { return keeps_history_; }
   int FindInput(const std::string& name) const;
   int FindOutput(const std::string& name) const;
 
@@ -215,6 +232,8 @@ class Block {
   void DeclareRecording(int decimation) { record_decimation_ = decimation; }
   // The variable-step solvers never step further than this (a delay's length).
   void DeclareMaxStep(double max_step_sec) { max_step_sec_ = max_step_sec; }
+  // The engine calls SampleHistory inside every step (a delay line).
+  void DeclareHistory() { keeps_history_ = true; }
 
   // Elementwise width rule, for blocks overriding PropagateWidths that still want it.
   static void PropagateElementwise(WidthContext& ctx);
@@ -228,6 +247,7 @@ class Block {
   int num_zero_crossings_ = 0;
   int record_decimation_ = 0;
   double max_step_sec_ = kInfinity;
+  bool keeps_history_ = false;
 };
 
 }  // namespace wiresim

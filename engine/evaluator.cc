@@ -1,5 +1,6 @@
 #include "engine/evaluator.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/value.h"
@@ -32,6 +33,7 @@ Evaluator::Evaluator(CompiledDiagram& cd) : cd_(cd) {
     if (block.num_states() > 0) derivative_blocks_.push_back(static_cast<int>(b));
     if (block.num_zero_crossings() > 0) zc_blocks_.push_back(static_cast<int>(b));
     if (info.rate_index >= 0) discrete_blocks_.push_back(static_cast<int>(b));
+    if (block.keeps_history()) history_blocks_.push_back(static_cast<int>(b));
   }
   loop_work_.resize(cd.loops.size());
 }
@@ -143,6 +145,18 @@ void Evaluator::CompleteMajorStep() {
   for (size_t b = 0; b < contexts_.size(); ++b)
     cd_.flat.blocks[b].block->CompleteMajorStep(contexts_[b]);
   run_.major = false;
+}
+
+void Evaluator::SampleHistory() {
+  run_.major = false;
+  for (int b : history_blocks_) cd_.flat.blocks[b].block->SampleHistory(contexts_[b]);
+}
+
+double Evaluator::HistorySpacing() const {
+  double spacing = kInfinity;
+  for (int b : history_blocks_)
+    spacing = std::min(spacing, cd_.flat.blocks[b].block->HistorySpacing());
+  return spacing;
 }
 
 double Evaluator::NextTimeEvent(int* asking_block) {

@@ -40,6 +40,12 @@ class Evaluator {
   void OnSampleHits();    // blocks whose rate hits now (run().rate_hit)
   void UpdateDiscrete();  // the same blocks, after the outputs
   void CompleteMajorStep();
+  // After CalcOutputs at a point of the step just accepted: blocks that keep a history record
+  // their inputs (Block::SampleHistory).
+  bool has_history() const { return !history_blocks_.empty(); }
+  void SampleHistory();
+  // The densest spacing of those points any block asks for (kInfinity: no wish).
+  double HistorySpacing() const;
   // The earliest time event any block asks for, strictly after run().time; `asking_block`
   // (if given) receives the block that asks for it, or -1.
   double NextTimeEvent(int* asking_block = nullptr);
@@ -73,7 +79,7 @@ class Evaluator {
   std::vector<double> signals_;
   std::vector<Context> contexts_;
   std::vector<LoopWork> loop_work_;
-  std::vector<int> derivative_blocks_, zc_blocks_, discrete_blocks_;
+  std::vector<int> derivative_blocks_, zc_blocks_, discrete_blocks_, history_blocks_;
   long loop_iterations_ = 0;
 };
 

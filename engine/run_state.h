@@ -17,6 +17,8 @@ struct RunState {
   // The state anywhere inside the last accepted step (set by the event loop; null before the
   // first step): for blocks that keep a history finer than the step ends.
   DenseOutput* dense_output = nullptr;
+  bool event = false;                     // during the major pass at an event (or the start)
+  double rel_tol = 1e-6, abs_tol = 1e-8;  // the solver's, for blocks that keep a history
   std::vector<char> rate_hit;  // per sample rate: does it hit now (during a hit's output pass)
 
   // Stop requests, collected during a major step.

@@ -45,6 +45,8 @@ class Simulator::Impl {
         locator_(cd.num_zero_crossings) {
     ValidateSettings(s_, s_.loc);
     ValidateTimeResolution();
+    ev_.run().rel_tol = s_.rel_tol;
+    ev_.run().abs_tol = s_.abs_tol;
     if (options_.record) {
       recorder_ = std::make_unique<Recorder>(cd, options_.output_dir);
       sinks_.push_back(recorder_.get());
@@ -189,6 +191,7 @@ class Simulator::Impl {
     const double tb = stepper_->Step(t_stop);
     CheckProgress(ta, tb, stepper_->state());
     if (ScanStep(ta, tb)) return;  // a crossing inside the step: restarted there
+    SampleStep(ta, tb, stepper_->state());
     t_ = tb;
     std::copy(stepper_->state(), stepper_->state() + n_, x_.begin());
     if (tb >= t_event - TimeTolerance(t_event)) {
@@ -244,6 +247,7 @@ class Simulator::Impl {
     });
     dirs_ = locator_.directions();
     stepper_->StateAt(t_root, x_.data());
+    SampleStep(stepper_->step_begin(), t_root, x_.data());  // the step up to the crossing
     t_ = t_root;
     EvaluateMinor(t_root, x_.data());  // the blocks see their inputs at the crossing
     HandleRoots(t_root);
@@ -282,6 +286,51 @@ class Simulator::Impl {
     ev_.run().x = x_.data();
   }
 
+  // ---- the history of delay lines ----
+
+  // Samples the accepted step (t_from, t_to] for the blocks that keep a history, ending with
+  // t_to itself and state `x_end` (before any event at t_to changes the outputs, so that a jump
+  // there is kept as one). The variable-step methods are sampled inside the step too, as
+  // densely as the blocks ask; a block that finds the samples too sparse for the tolerances
+  // asks for denser ones, and the step is sampled again (its dense output is still at hand; a
+  // history forgets its samples after the first new one), at most twice. The fixed-step
+  // methods, whose steps are short, are sampled at the step's end only.
+  void SampleStep(double t_from, double t_to, const double* x_end) {
+    if (!ev_.has_history() || !(t_to > t_from)) return;
+    int points = s_.variable_step() ? HistoryPoints(t_from, t_to) : 1;
+    SampleHistory(t_from, t_to, points, x_end);
+    for (int pass = 0; pass < 2 && s_.variable_step(); ++pass) {
+      const int denser = HistoryPoints(t_from, t_to);
+      if (denser <= points) break;
+      points = denser;
+      SampleHistory(t_from, t_to, points, x_end);
+    }
+  }
+
+  // Points per step: as dense as the blocks ask (HistorySpacing), 2 to 64, 4 when they do not
+  // say.
+  int HistoryPoints(double t_from, double t_to) const {
+    const double spacing = ev_.HistorySpacing();
+    if (!(spacing < kInfinity)) return 4;
+    return static_cast<int>(std::clamp(std::ceil((t_to - t_from) / spacing), 2.0, 64.0));
+  }
+
+  // `points` equal intervals of (t_from, t_to], from the dense output with frozen modes.
+  void SampleHistory(double t_from, double t_to, int points, const double* x_end) {
+    RunState& run = ev_.run();
+    for (int j = 1; j <= points; ++j) {
+      if (j < points) {
+        const double t = t_from + (t_to - t_from) * j / points;
+        stepper_->StateAt(t, xtmp_.data());
+        EvaluateMinor(t, xtmp_.data());
+      } else {
+        EvaluateMinor(t_to, x_end);
+      }
+      ev_.SampleHistory();
+    }
+    run.x = x_.data();
+  }
+
   // ---- major points ----
 
   // Everything that happens at a major point that is an event (or the start): sample hits,
@@ -290,6 +339,7 @@ class Simulator::Impl {
     RunState& run = ev_.run();
     run.time = t;
     run.x = x_.data();
+    run.event = true;
     const bool any_hit = clock_.HitsAt(t, &run.rate_hit);
     if (any_hit) ev_.OnSampleHits();
     SettleModes();
@@ -301,6 +351,7 @@ class Simulator::Impl {
       ev_.CalcOutputs();  // outputs after the update, for what follows
     }
     ev_.CompleteMajorStep();
+    run.event = false;
     // The start and the stop time are not events the diagram asked for.
     if (t > s_.start_time && (any_hit || t < s_.stop_time - TimeTolerance(s_.stop_time)))
       ++stats_.events;

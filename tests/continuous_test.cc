@@ -560,9 +560,10 @@ auto DelayedSine(double delay, double initial) {
 }
 
 TEST(ContinuousTest, TransportDelayOfASine) {
-  // Linear interpolation between recorded steps h errs by at most h^2/8 max|u''| = h^2/8. The
-  // run has one state (an integrator of the sine, so that the solver takes steps of its own
-  // size), with steps limited by max_step 0.01 here: error <= 1.25e-5.
+  // The bound of the linear interpolation between steps the history once was, h^2/8 max|u''|
+  // with max_step 0.01: 1.25e-5 (the history is now kept to the tolerances; the default-settings
+  // accuracy tests are in transport_delay_test.cc). One state, an integrator of the sine, so
+  // that the solver takes steps of its own size.
   RunResult r = RunYaml(Diagram(R"(  w: {type: Sine}
   d: {type: TransportDelay, delay: 0.5, initial: 2}
   x: {type: Integrator}
@@ -577,7 +578,8 @@ TEST(ContinuousTest, TransportDelayOfASine) {
 
 TEST(ContinuousTest, TransportDelayShorterThanTheSolverStep) {
   // The integrator of a sine alone lets CVODE take steps of ~0.1 and more; a delay of 0.02
-  // caps them at 0.02 (DeclareMaxStep), so the interpolation error is <= 0.02^2/8 = 5e-5.
+  // caps them at 0.02 (DeclareMaxStep). 5e-5 is the bound linear interpolation between those
+  // steps would meet (0.02^2/8); the history does far better.
   RunResult r = RunYaml(Diagram(R"(  w: {type: Sine}
   d: {type: TransportDelay, delay: 0.02}
   x: {type: Integrator}
@@ -591,8 +593,8 @@ TEST(ContinuousTest, TransportDelayShorterThanTheSolverStep) {
 }
 
 TEST(ContinuousTest, TransportDelayWithATinyMaxStep) {
-  // max_step 1e-3: interpolation error <= 1e-6/8 = 1.25e-7 (plus the solver's error on the
-  // sine, none: the sine is a source).
+  // max_step 1e-3: even linear interpolation would err by <= 1e-6/8 = 1.25e-7 (plus the
+  // solver's error on the sine, none: the sine is a source).
   RunResult r = RunYaml(Diagram(R"(  w: {type: Sine, frequency: 2}
   d: {type: TransportDelay, delay: 0.7}
   scope: {type: Scope, inputs: [y]}
@@ -629,9 +631,10 @@ TEST(ContinuousTest, TransportDelayInAFeedbackLoop) {
 }
 
 TEST(ContinuousTest, TransportDelayHistoryStaysBounded) {
-  // A run of 2000 s with steps of at most 0.01 (2e5 steps): the history holds a window of two
-  // delays, about 2 * 0.5 / 0.01 = 100 entries (a few more where steps are shorter), however
-  // long the run. Observed through a process-wide peak counter the block keeps for tests.
+  // A run of 2000 s with steps of at most 0.01 (2e5 steps): the history holds the last delay,
+  // sampled twice per step (the fewest the engine takes; the sine needs no more at rel_tol
+  // 1e-6): about 0.5 / 0.005 = 100 samples, however long the run. Observed through a
+  // process-wide peak counter the block keeps for tests.
   ResetTransportDelayPeakHistoryForTesting();
   RunResult r = RunYaml(Diagram(R"(  w: {type: Sine}
   d: {type: TransportDelay, delay: 0.5}
