@@ -37,6 +37,9 @@ std::string SampleTime::ToString() const {
 double Context::time() const { return run_->time; }
 bool Context::is_major_step() const { return run_->major; }
 bool Context::is_event() const { return run_->event; }
+void Context::ReportEvent(const std::string& event, const std::string& detail) const {
+  if (run_->report_event) run_->report_event(block_index_, event, detail);
+}
 double Context::rel_tol() const { return run_->rel_tol; }
 double Context::abs_tol() const { return run_->abs_tol; }
 bool Context::is_sample_hit() const { return rate_index_ >= 0 && run_->rate_hit[rate_index_] != 0; }

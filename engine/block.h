@@ -111,6 +111,10 @@ class Context {
   double rel_tol() const;
   double abs_tol() const;
 
+  // Records an event of this block at the current instant in the run's events.csv (when the
+  // run keeps one): e.g. ReportEvent("reset", "x = 0") when a block resets its state.
+  void ReportEvent(const std::string& event, const std::string& detail = "") const;
+
   // Ends the run at the current instant; `failure` makes the exit status 1.
   void RequestStop(bool failure, const std::string& message) const;
 

@@ -61,7 +61,11 @@ void Evaluator::Start(double t0, std::vector<double>& x) {
 
 void Evaluator::EvaluateBlock(int b, bool major, bool* modes_changed) {
   Block& block = *cd_.flat.blocks[b].block;
-  if (major && block.UpdateModes(contexts_[b])) *modes_changed = true;
+  if (major && block.UpdateModes(contexts_[b])) {
+    *modes_changed = true;
+    if (keep_mode_changes_ && (mode_changes_.empty() || mode_changes_.back() != b))
+      mode_changes_.push_back(b);
+  }
   block.CalcOutputs(contexts_[b]);
 }
 
@@ -145,6 +149,23 @@ void Evaluator::CompleteMajorStep() {
   for (size_t b = 0; b < contexts_.size(); ++b)
     cd_.flat.blocks[b].block->CompleteMajorStep(contexts_[b]);
   run_.major = false;
+}
+
+std::vector<int> Evaluator::TakeModeChanges() {
+  std::vector<int> changed;
+  changed.swap(mode_changes_);
+  std::sort(changed.begin(), changed.end());
+  changed.erase(std::unique(changed.begin(), changed.end()), changed.end());
+  return changed;
+}
+
+std::vector<int> Evaluator::TimeEventBlocks(double t_event, double tol) {
+  std::vector<int> asking;
+  for (size_t b = 0; b < contexts_.size(); ++b) {
+    double t = cd_.flat.blocks[b].block->NextTimeEvent(contexts_[b]);
+    if (t > run_.time && std::abs(t - t_event) <= tol) asking.push_back(static_cast<int>(b));
+  }
+  return asking;
 }
 
 void Evaluator::SampleHistory() {

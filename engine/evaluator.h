@@ -43,6 +43,12 @@ class Evaluator {
   // After CalcOutputs at a point of the step just accepted: blocks that keep a history record
   // their inputs (Block::SampleHistory).
   bool has_history() const { return !history_blocks_.empty(); }
+  // Blocks whose modes changed in major passes since the last call (kept only after
+  // KeepModeChanges(true), for the event log).
+  void KeepModeChanges(bool keep) { keep_mode_changes_ = keep; }
+  std::vector<int> TakeModeChanges();
+  // The blocks whose next time event (asked at run().time) is within `tol` of `t_event`.
+  std::vector<int> TimeEventBlocks(double t_event, double tol);
   void SampleHistory();
   // The densest spacing of those points any block asks for (kInfinity: no wish).
   double HistorySpacing() const;
@@ -81,6 +87,8 @@ class Evaluator {
   std::vector<LoopWork> loop_work_;
   std::vector<int> derivative_blocks_, zc_blocks_, discrete_blocks_, history_blocks_;
   long loop_iterations_ = 0;
+  bool keep_mode_changes_ = false;
+  std::vector<int> mode_changes_;
 };
 
 }  // namespace wiresim

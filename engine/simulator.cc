@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 
 #include "engine/crossing_locator.h"
 #include "engine/output_grid.h"
@@ -47,6 +48,7 @@ class Simulator::Impl {
     ValidateTimeResolution();
     ev_.run().rel_tol = s_.rel_tol;
     ev_.run().abs_tol = s_.abs_tol;
+    OpenEventLog();
     if (options_.record) {
       recorder_ = std::make_unique<Recorder>(cd, options_.output_dir);
       sinks_.push_back(recorder_.get());
@@ -82,6 +84,7 @@ class Simulator::Impl {
         if (!next_event_known_) {
           next_event_ = NextEventTime(t_, &next_event_block_);
           next_event_known_ = true;
+          NoteTimeEvent(next_event_, next_event_block_);
         }
         if (next_event_ <= t_ + TimeTolerance(t_)) {
           ConsumeDueEvent(next_event_, next_event_block_);
@@ -175,6 +178,7 @@ class Simulator::Impl {
     EvaluateMinor(t0, x_.data());
     HandleRoots(t0);
     SettleModes();
+    LogModeChanges(t0);
     ev_.CompleteMajorStep();
     CheckStop(t0);
     Restart(t0);
@@ -286,6 +290,65 @@ class Simulator::Impl {
     ev_.run().x = x_.data();
   }
 
+  // ---- the event log ----
+
+  void OpenEventLog() {
+    if (options_.events) {
+      std::filesystem::path dir(options_.output_dir);
+      std::error_code ec;
+      std::filesystem::create_directories(dir, ec);
+      own_log_ = std::make_unique<EventLog>((dir / "events.csv").string());
+      log_ = own_log_.get();
+    } else {
+      log_ = options_.event_log;
+    }
+    if (log_ == nullptr) return;
+    ev_.KeepModeChanges(true);
+    ev_.run().report_event = [this](int block, const std::string& event,
+                                    const std::string& detail) {
+      LogEvent(ev_.run().time, block, event, detail);
+    };
+  }
+
+  void LogEvent(double t, int block, const std::string& event, const std::string& detail = "") {
+    if (log_ == nullptr) return;
+    log_->Add(t, block >= 0 ? cd_.flat.blocks[block].name : "", event, detail);
+  }
+
+  // The crossings of dirs_, one row per function that crossed.
+  void LogCrossings(double t) {
+    if (log_ == nullptr) return;
+    for (size_t b = 0; b < cd_.flat.blocks.size(); ++b) {
+      const int n = cd_.flat.blocks[b].block->num_zero_crossings();
+      for (int i = 0; i < n; ++i) {
+        const int d = dirs_[cd_.info[b].zc_offset + i];
+        if (d != 0)
+          LogEvent(t, static_cast<int>(b), "zero_crossing",
+                   std::string(d > 0 ? "rising " : "falling ") + std::to_string(i + 1));
+      }
+    }
+  }
+
+  void LogModeChanges(double t) {
+    if (log_ == nullptr) return;
+    for (int b : ev_.TakeModeChanges()) LogEvent(t, b, "mode");
+  }
+
+  // Before stepping towards a time event: which blocks ask for it (logged when it is reached).
+  void NoteTimeEvent(double t_event, int asking_block) {
+    if (log_ == nullptr || asking_block < 0) return;
+    if (t_event == pending_event_time_) return;
+    pending_event_time_ = t_event;
+    pending_event_blocks_ = ev_.TimeEventBlocks(t_event, TimeTolerance(t_event));
+  }
+
+  void LogTimeEvents(double t) {
+    if (log_ == nullptr || pending_event_blocks_.empty()) return;
+    if (std::abs(t - pending_event_time_) > TimeTolerance(t)) return;
+    for (int b : pending_event_blocks_) LogEvent(t, b, "time_event");
+    pending_event_blocks_.clear();
+  }
+
   // ---- the history of delay lines ----
 
   // Samples the accepted step (t_from, t_to] for the blocks that keep a history, ending with
@@ -340,9 +403,11 @@ class Simulator::Impl {
     run.time = t;
     run.x = x_.data();
     run.event = true;
+    LogTimeEvents(t);
     const bool any_hit = clock_.HitsAt(t, &run.rate_hit);
     if (any_hit) ev_.OnSampleHits();
     SettleModes();
+    LogModeChanges(t);
     RecordAt(t);
     if (any_hit) {
       ev_.UpdateDiscrete();
@@ -371,6 +436,7 @@ class Simulator::Impl {
     ev_.run().time = t;
     ev_.run().x = x_.data();
     bool changed = ev_.CalcOutputsMajor();
+    LogModeChanges(t);
     RecordAt(t);
     ev_.CompleteMajorStep();
     CheckStop(t);
@@ -382,6 +448,7 @@ class Simulator::Impl {
       stats_.stopped_by_block = true;
       stats_.stop_message = ev_.run().stop_message;
       stop_time_ = t;
+      LogEvent(t, ev_.run().stop_block, "stop", ev_.run().stop_message);
       for (RecordSink* sink : sinks_) sink->Record(ev_, t, grid_.next(), true);  // the last row
     }
   }
@@ -391,6 +458,7 @@ class Simulator::Impl {
   // The located crossings of dirs_: the blocks switch modes (and may reset states). The ZC
   // guard of blocks.md counts crossings that pile up at one instant.
   void HandleRoots(double t) {
+    LogCrossings(t);
     int block = ev_.HandleZeroCrossings(dirs_, x_.data());
     ++stats_.zero_crossings;
     if (t - last_crossing_ <= ZeroCrossingResolution(t)) {

@@ -13,6 +13,7 @@
 
 #include "engine/compiled_diagram.h"
 #include "engine/evaluator.h"
+#include "engine/event_log.h"
 #include "engine/record_sink.h"
 #include "engine/recorder.h"
 
@@ -40,6 +41,11 @@ struct RunOptions {
   // More places for the rows, besides the CSV files (which `record` controls): a sweep or the
   // Python bindings keep Scope data in memory. Not owned; they must outlive the run.
   std::vector<RecordSink*> extra_sinks;
+  // Write DIR/events.csv (engine/event_log.h): the located crossings, mode changes, resets,
+  // time events and the Stop, in order.
+  bool events = false;
+  // Or keep those rows here (not owned; must outlive the run), e.g. for the Python bindings.
+  EventLog* event_log = nullptr;
 };
 
 // The run was interrupted by a signal; rows up to `time_sec` are on disk.
