@@ -151,7 +151,7 @@ double SignalHistory::SuggestSpacing(double rel_tol, double abs_tol) const {
   for (std::size_t j = 0; j < kPoints; ++j) t[j] = time_at(first + j);
   for (std::size_t j = 1; j < kPoints; ++j) gap = std::max(gap, t[j] - t[j - 1]);
   // Interpolation error of degree 5 on samples `gap` apart: |omega| * |f[t0..t6]|, where
-  // |omega| <= 3.6 gap^6 in the stencil's middle and ~15 gap^6 at its ends; 4 in between.
+  // |omega| <= 3.6 gap^6 in the stencil's middle and ~15 gap^6 at its ends (next to a jump).
   const double gap6 = std::pow(gap, 6);
   double ratio = 0;
   for (int i = 0; i < width_; ++i) {
@@ -160,7 +160,7 @@ double SignalHistory::SuggestSpacing(double rel_tol, double abs_tol) const {
     for (std::size_t level = 1; level < kPoints; ++level)
       for (std::size_t j = kPoints - 1; j >= level; --j)
         c[j] = (c[j] - c[j - 1]) / (t[j] - t[j - level]);
-    const double estimate = 4 * std::abs(c[kPoints - 1]) * gap6;
+    const double estimate = 16 * std::abs(c[kPoints - 1]) * gap6;
     const double tol = abs_tol + rel_tol * std::abs(value_at(size_ - 1)[i]);
     ratio = std::max(ratio, estimate / tol);
   }

@@ -313,6 +313,11 @@ class Simulator::Impl {
   void LogEvent(double t, int block, const std::string& event, const std::string& detail = "") {
     if (log_ == nullptr) return;
     log_->Add(t, block >= 0 ? cd_.flat.blocks[block].name : "", event, detail);
+    if (t != logged_time_) {
+      logged_time_ = t;
+      logged_blocks_.clear();
+    }
+    logged_blocks_.push_back(block);
   }
 
   // The crossings of dirs_, one row per function that crossed.
@@ -329,9 +334,15 @@ class Simulator::Impl {
     }
   }
 
+  // Modes that changed at t, except at the start (where they are set, not changed) and those
+  // of blocks whose own crossing or time event at t is logged already (that is the change).
   void LogModeChanges(double t) {
     if (log_ == nullptr) return;
-    for (int b : ev_.TakeModeChanges()) LogEvent(t, b, "mode");
+    for (int b : ev_.TakeModeChanges()) {
+      const bool own = t == logged_time_ && std::find(logged_blocks_.begin(), logged_blocks_.end(),
+                                                      b) != logged_blocks_.end();
+      if (!own && t > s_.start_time) LogEvent(t, b, "mode");
+    }
   }
 
   // Before stepping towards a time event: which blocks ask for it (logged when it is reached).
@@ -588,6 +599,7 @@ class Simulator::Impl {
     }
     ev_.run().dense_output = nullptr;
     for (RecordSink* sink : sinks_) sink->Flush();
+    if (log_ != nullptr) log_->Flush();
   }
 
   CompiledDiagram& cd_;
@@ -595,6 +607,12 @@ class Simulator::Impl {
   RunOptions options_;
   Evaluator ev_;
   OutputGrid grid_;
+  std::unique_ptr<EventLog> own_log_;  // DIR/events.csv, with RunOptions::events
+  EventLog* log_ = nullptr;            // where events go, or null
+  double pending_event_time_ = -kInfinity;
+  std::vector<int> pending_event_blocks_;  // the blocks asking for that time event
+  double logged_time_ = -kInfinity;        // the instant of the last row, and its blocks
+  std::vector<int> logged_blocks_;
   SampleClock clock_;
   CrossingLocator locator_;
   std::unique_ptr<Recorder> recorder_;

@@ -98,7 +98,9 @@ connections:
     previous = rows[i].time;
     EXPECT_EQ(rows[i].block, expected[i].block);
     EXPECT_EQ(rows[i].event, expected[i].event);
-    if (expected[i].event != "stop") EXPECT_EQ(rows[i].detail, expected[i].detail);
+    if (expected[i].event != "stop") {
+      EXPECT_EQ(rows[i].detail, expected[i].detail);
+    }
   }
   EXPECT_NE(rows.back().detail.find("stop"), std::string::npos);
   EXPECT_EQ(rows[2].time, 2);  // a time event is landed on exactly

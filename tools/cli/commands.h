@@ -19,7 +19,8 @@ struct RunArgs {
   std::optional<double> stop_time, rel_tol, abs_tol;
   std::optional<std::string> solver;
   bool quiet = false;
-  bool plot = false;  // then `wiresim plot` on the output directory
+  bool plot = false;    // then `wiresim plot` on the output directory
+  bool events = false;  // DIR/events.csv
 };
 
 int Run(const RunArgs& args);

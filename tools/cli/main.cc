@@ -33,6 +33,9 @@ int main(int argc, char** argv) {
   run->add_option("--abs-tol", run_args.abs_tol, "override simulation.abs_tol");
   run->add_flag("-q,--quiet", run_args.quiet, "no progress bar, no summary");
   run->add_flag("--plot", run_args.plot, "then draw every Scope CSV (as wiresim plot DIR)");
+  run->add_flag(
+      "--events", run_args.events,
+      "also write DIR/events.csv: crossings, mode changes, resets, time events, the Stop");
 
   std::string diagram;
   std::vector<std::string> sets;

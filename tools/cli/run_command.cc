@@ -77,6 +77,7 @@ int Run(const RunArgs& args) {
     ValidateSettings(s, args.stop_time ? cli : s.loc);
     RunOptions run;
     run.output_dir = args.output_dir;
+    run.events = args.events;
     run.interrupt = &g_interrupt;
     if (show_bar) bar = std::make_unique<ProgressBar>(s.start_time, s.stop_time);
     // The last time reached, for a failure that carries none (a write error mid-run).
