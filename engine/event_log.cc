@@ -12,7 +12,7 @@
 
 namespace wiresim {
 
-std::string CsvField(const std::string& text) {
+std::string QuoteCsvField(const std::string& text) {
   if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
   std::string quoted = "\"";
   for (char c : text) {
@@ -54,7 +54,7 @@ void EventLog::Add(double time, const std::string& block, const std::string& eve
   char buf[40];
   auto res = std::to_chars(buf, buf + sizeof buf, time);  // shortest round-trip form
   buffer_.append(buf, res.ptr);
-  buffer_ += ',' + CsvField(block) + ',' + event + ',' + CsvField(detail) + '\n';
+  buffer_ += ',' + QuoteCsvField(block) + ',' + event + ',' + QuoteCsvField(detail) + '\n';
   if (buffer_.size() > (1 << 16)) Flush();
 }
 

@@ -50,6 +50,6 @@ class EventLog {
 };
 
 // A CSV field: quoted (RFC 4180) when it holds a comma, a quote or a line break.
-std::string CsvField(const std::string& text);
+std::string QuoteCsvField(const std::string& text);
 
 }  // namespace wiresim

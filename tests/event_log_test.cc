@@ -119,9 +119,9 @@ TEST(EventLogTest, NoFileWithoutTheOption) {
 }
 
 TEST(EventLogTest, FieldsWithCommasAreQuoted) {
-  EXPECT_EQ(CsvField("plain"), "plain");
-  EXPECT_EQ(CsvField("a, b"), "\"a, b\"");
-  EXPECT_EQ(CsvField("say \"hi\""), "\"say \"\"hi\"\"\"");
+  EXPECT_EQ(QuoteCsvField("plain"), "plain");
+  EXPECT_EQ(QuoteCsvField("a, b"), "\"a, b\"");
+  EXPECT_EQ(QuoteCsvField("say \"hi\""), "\"say \"\"hi\"\"\"");
 }
 
 }  // namespace

@@ -76,7 +76,6 @@ TEST(GridTimeTest, DecimalGridPointsAreTheNearestDoubles) {
 // grid point, and the clock (the time the diagram was evaluated at) equals it exactly.
 void CheckGridRows(const std::string& interval_text, long rows) {
   SCOPED_TRACE(interval_text);
-  const double interval = std::strtod(interval_text.c_str(), nullptr);
   const double stop = std::strtod(TimesDecimal(interval_text, rows - 1).c_str(), nullptr);
   std::string dir = testing::TempDir();
   std::ofstream(dir + "/g.yaml") << "wiresim: 1\nsimulation: {stop_time: " << Shortest(stop)

@@ -199,7 +199,9 @@ connections:
   auto t = r.scopes["scope"].Column("time"), c = r.scopes["scope"].Column("t");
   ASSERT_EQ(t.size(), 10001u);
   for (size_t i = 0; i < t.size(); ++i) {
-    EXPECT_EQ(t[i], std::min(0.3 + static_cast<double>(i) * 0.1, 1000.3)) << i;
+    // The grid point in decimal, (3 + i) / 10, rounded once (engine/grid_time.h).
+    const double decimal = std::strtod((std::to_string(3 + i) + "e-1").c_str(), nullptr);
+    EXPECT_EQ(t[i], std::min(decimal, 1000.3)) << i;
     EXPECT_EQ(c[i], t[i]);  // a diagram without states runs, its outputs exact
   }
 }
