@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 
 #include "engine/crossing_locator.h"
 #include "engine/jacobian_structure.h"
@@ -46,6 +47,9 @@ class Simulator::Impl {
         locator_(cd.num_zero_crossings) {
     ValidateSettings(s_, s_.loc);
     ValidateTimeResolution();
+    ev_.run().rel_tol = s_.rel_tol;
+    ev_.run().abs_tol = s_.abs_tol;
+    OpenEventLog();
     if (options_.record) {
       recorder_ = std::make_unique<Recorder>(cd, options_.output_dir);
       sinks_.push_back(recorder_.get());
@@ -81,6 +85,7 @@ class Simulator::Impl {
         if (!next_event_known_) {
           next_event_ = NextEventTime(t_, &next_event_block_);
           next_event_known_ = true;
+          NoteTimeEvent(next_event_, next_event_block_);
         }
         if (next_event_ <= t_ + TimeTolerance(t_)) {
           ConsumeDueEvent(next_event_, next_event_block_);
@@ -189,6 +194,7 @@ class Simulator::Impl {
     EvaluateMinor(t0, x_.data());
     HandleRoots(t0);
     SettleModes();
+    LogModeChanges(t0);
     ev_.CompleteMajorStep();
     CheckStop(t0);
     Restart(t0);
@@ -215,6 +221,7 @@ class Simulator::Impl {
     const double tb = stepper_->Step(t_stop);
     CheckProgress(ta, tb, stepper_->state());
     if (ScanStep(ta, tb)) return;  // a crossing inside the step: restarted there
+    SampleStep(ta, tb, stepper_->state());
     t_ = tb;
     std::copy(stepper_->state(), stepper_->state() + n_, x_.begin());
     if (tb >= t_event - TimeTolerance(t_event)) {
@@ -270,6 +277,7 @@ class Simulator::Impl {
     });
     dirs_ = locator_.directions();
     stepper_->StateAt(t_root, x_.data());
+    SampleStep(stepper_->step_begin(), t_root, x_.data());  // the step up to the crossing
     t_ = t_root;
     EvaluateMinor(t_root, x_.data());  // the blocks see their inputs at the crossing
     HandleRoots(t_root);
@@ -308,6 +316,121 @@ class Simulator::Impl {
     ev_.run().x = x_.data();
   }
 
+  // ---- the event log ----
+
+  void OpenEventLog() {
+    if (options_.events) {
+      std::filesystem::path dir(options_.output_dir);
+      std::error_code ec;
+      std::filesystem::create_directories(dir, ec);
+      own_log_ = std::make_unique<EventLog>((dir / "events.csv").string());
+      log_ = own_log_.get();
+    } else {
+      log_ = options_.event_log;
+    }
+    if (log_ == nullptr) return;
+    ev_.KeepModeChanges(true);
+    ev_.run().report_event = [this](int block, const std::string& event,
+                                    const std::string& detail) {
+      LogEvent(ev_.run().time, block, event, detail);
+    };
+  }
+
+  void LogEvent(double t, int block, const std::string& event, const std::string& detail = "") {
+    if (log_ == nullptr) return;
+    log_->Add(t, block >= 0 ? cd_.flat.blocks[block].name : "", event, detail);
+    if (t != logged_time_) {
+      logged_time_ = t;
+      logged_blocks_.clear();
+    }
+    logged_blocks_.push_back(block);
+  }
+
+  // The crossings of dirs_, one row per function that crossed.
+  void LogCrossings(double t) {
+    if (log_ == nullptr) return;
+    for (size_t b = 0; b < cd_.flat.blocks.size(); ++b) {
+      const int n = cd_.flat.blocks[b].block->num_zero_crossings();
+      for (int i = 0; i < n; ++i) {
+        const int d = dirs_[cd_.info[b].zc_offset + i];
+        if (d != 0)
+          LogEvent(t, static_cast<int>(b), "zero_crossing",
+                   std::string(d > 0 ? "rising " : "falling ") + std::to_string(i + 1));
+      }
+    }
+  }
+
+  // Modes that changed at t, except at the start (where they are set, not changed) and those
+  // of blocks whose own crossing or time event at t is logged already (that is the change).
+  void LogModeChanges(double t) {
+    if (log_ == nullptr) return;
+    for (int b : ev_.TakeModeChanges()) {
+      const bool own = t == logged_time_ && std::find(logged_blocks_.begin(), logged_blocks_.end(),
+                                                      b) != logged_blocks_.end();
+      if (!own && t > s_.start_time) LogEvent(t, b, "mode");
+    }
+  }
+
+  // Before stepping towards a time event: which blocks ask for it (logged when it is reached).
+  void NoteTimeEvent(double t_event, int asking_block) {
+    if (log_ == nullptr || asking_block < 0) return;
+    if (t_event == pending_event_time_) return;
+    pending_event_time_ = t_event;
+    pending_event_blocks_ = ev_.TimeEventBlocks(t_event, TimeTolerance(t_event));
+  }
+
+  void LogTimeEvents(double t) {
+    if (log_ == nullptr || pending_event_blocks_.empty()) return;
+    if (std::abs(t - pending_event_time_) > TimeTolerance(t)) return;
+    for (int b : pending_event_blocks_) LogEvent(t, b, "time_event");
+    pending_event_blocks_.clear();
+  }
+
+  // ---- the history of delay lines ----
+
+  // Samples the accepted step (t_from, t_to] for the blocks that keep a history, ending with
+  // t_to itself and state `x_end` (before any event at t_to changes the outputs, so that a jump
+  // there is kept as one). The variable-step methods are sampled inside the step too, as
+  // densely as the blocks ask; a block that finds the samples too sparse for the tolerances
+  // asks for denser ones, and the step is sampled again (its dense output is still at hand; a
+  // history forgets its samples after the first new one), at most twice. The fixed-step
+  // methods, whose steps are short, are sampled at the step's end only.
+  void SampleStep(double t_from, double t_to, const double* x_end) {
+    if (!ev_.has_history() || !(t_to > t_from)) return;
+    int points = s_.variable_step() ? HistoryPoints(t_from, t_to) : 1;
+    SampleHistory(t_from, t_to, points, x_end);
+    for (int pass = 0; pass < 2 && s_.variable_step(); ++pass) {
+      const int denser = HistoryPoints(t_from, t_to);
+      if (denser <= points) break;
+      points = denser;
+      SampleHistory(t_from, t_to, points, x_end);
+    }
+  }
+
+  // Points per step: as dense as the blocks ask (HistorySpacing), 2 to 64, 4 when they do not
+  // say.
+  int HistoryPoints(double t_from, double t_to) const {
+    const double spacing = ev_.HistorySpacing();
+    if (!(spacing < kInfinity)) return 4;
+    return static_cast<int>(std::clamp(std::ceil((t_to - t_from) / spacing), 2.0, 64.0));
+  }
+
+  // `points` equal intervals of (t_from, t_to], from the dense output with frozen modes.
+  void SampleHistory(double t_from, double t_to, int points, const double* x_end) {
+    RunState& run = ev_.run();
+    for (int j = 1; j <= points; ++j) {
+      if (j < points) {
+        const double t = t_from + (t_to - t_from) * j / points;
+        stepper_->StateAt(t, xtmp_.data());
+        EvaluateMinor(t, xtmp_.data());
+      } else {
+        EvaluateMinor(t_to, x_end);
+      }
+      ev_.SampleHistory();
+    }
+    run.x = x_.data();
+  }
+
   // ---- major points ----
 
   // Everything that happens at a major point that is an event (or the start): sample hits,
@@ -316,9 +439,12 @@ class Simulator::Impl {
     RunState& run = ev_.run();
     run.time = t;
     run.x = x_.data();
+    run.event = true;
+    LogTimeEvents(t);
     const bool any_hit = clock_.HitsAt(t, &run.rate_hit);
     if (any_hit) ev_.OnSampleHits();
     SettleModes();
+    LogModeChanges(t);
     RecordAt(t);
     if (any_hit) {
       ev_.UpdateDiscrete();
@@ -327,6 +453,7 @@ class Simulator::Impl {
       ev_.CalcOutputs();  // outputs after the update, for what follows
     }
     ev_.CompleteMajorStep();
+    run.event = false;
     // The start and the stop time are not events the diagram asked for.
     if (t > s_.start_time && (any_hit || t < s_.stop_time - TimeTolerance(s_.stop_time)))
       ++stats_.events;
@@ -346,6 +473,7 @@ class Simulator::Impl {
     ev_.run().time = t;
     ev_.run().x = x_.data();
     bool changed = ev_.CalcOutputsMajor();
+    LogModeChanges(t);
     RecordAt(t);
     ev_.CompleteMajorStep();
     CheckStop(t);
@@ -357,6 +485,7 @@ class Simulator::Impl {
       stats_.stopped_by_block = true;
       stats_.stop_message = ev_.run().stop_message;
       stop_time_ = t;
+      LogEvent(t, ev_.run().stop_block, "stop", ev_.run().stop_message);
       for (RecordSink* sink : sinks_) sink->Record(ev_, t, grid_.next(), true);  // the last row
     }
   }
@@ -366,6 +495,7 @@ class Simulator::Impl {
   // The located crossings of dirs_: the blocks switch modes (and may reset states). The ZC
   // guard of blocks.md counts crossings that pile up at one instant.
   void HandleRoots(double t) {
+    LogCrossings(t);
     int block = ev_.HandleZeroCrossings(dirs_, x_.data());
     ++stats_.zero_crossings;
     if (t - last_crossing_ <= ZeroCrossingResolution(t)) {
@@ -495,6 +625,7 @@ class Simulator::Impl {
     }
     ev_.run().dense_output = nullptr;
     for (RecordSink* sink : sinks_) sink->Flush();
+    if (log_ != nullptr) log_->Flush();
   }
 
   CompiledDiagram& cd_;
@@ -502,6 +633,12 @@ class Simulator::Impl {
   RunOptions options_;
   Evaluator ev_;
   OutputGrid grid_;
+  std::unique_ptr<EventLog> own_log_;  // DIR/events.csv, with RunOptions::events
+  EventLog* log_ = nullptr;            // where events go, or null
+  double pending_event_time_ = -kInfinity;
+  std::vector<int> pending_event_blocks_;  // the blocks asking for that time event
+  double logged_time_ = -kInfinity;        // the instant of the last row, and its blocks
+  std::vector<int> logged_blocks_;
   SampleClock clock_;
   CrossingLocator locator_;
   std::unique_ptr<Recorder> recorder_;

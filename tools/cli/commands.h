@@ -22,7 +22,8 @@ struct RunArgs {
   std::optional<std::string> solver;
   bool events = false;
   bool quiet = false;
-  bool plot = false;  // then `wiresim plot` on the output directory
+  bool plot = false;    // then `wiresim plot` on the output directory
+  bool events = false;  // DIR/events.csv
 };
 
 int Run(const RunArgs& args);

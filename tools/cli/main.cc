@@ -69,6 +69,9 @@ int main(int argc, char** argv) {
   run->add_flag("--events", run_args.events, "also write DIR/events.csv");
   run->add_flag("-q,--quiet", run_args.quiet, "no progress bar, no summary");
   run->add_flag("--plot", run_args.plot, "then draw every Scope CSV (as wiresim plot DIR)");
+  run->add_flag(
+      "--events", run_args.events,
+      "also write DIR/events.csv: crossings, mode changes, resets, time events, the Stop");
 
   std::string diagram;
   std::vector<std::string> sets;
