@@ -421,6 +421,7 @@ class Integrator : public Block {
         x[i] = Target(ctx, i) + offset_[i];
         mode_[i] = Mode::kFree;
       });
+      ctx.ReportEvent("reset", ResetDetail(ctx, j));
     }
   }
 
@@ -435,6 +436,11 @@ class Integrator : public Block {
     } else {
       f(j);
     }
+  }
+
+  // events.csv's detail of a reset by reset element j: the value set (of its first element).
+  std::string ResetDetail(const Context& ctx, int j) const {
+    return "x = " + Fmt(Target(ctx, reset_width_ == 1 ? 0 : j));
   }
 
   // What a reset sets element i to: `initial`, or the x0 input, within the limits.
@@ -457,6 +463,8 @@ class Integrator : public Block {
     for (int j = 0; j < reset_width_; ++j) {
       const bool level = reset_.kind() == IntegratorReset::Kind::kLevel;
       const bool fire = level ? r[j] != 0 : reset_.ChangeFires(j, r[j], ctx.time());
+      if (fire && !(level && held_[reset_width_ == 1 ? 0 : j]))
+        ctx.ReportEvent("reset", ResetDetail(ctx, j));
       ForEachResetElement(j, [&](int i) {
         if (level && held_[i] != fire) {
           held_[i] = fire;

@@ -10,6 +10,7 @@
 
 #include "engine/block_registry.h"
 #include "tests/block_harness.h"
+#include "tests/test_util.h"
 
 namespace wiresim {
 namespace {
@@ -41,6 +42,8 @@ const std::map<std::string, std::vector<std::string>>& Examples() {
       {"DiscretePID", {"sample_time: 0.1"}},
       {"LogicalOperator", {"", "operator: NOT, inputs: 1", "operator: XOR, inputs: 3"}},
       {"MinMax", {"", "inputs: 3"}},
+      // An absolute path: the harness's diagram lives in a temporary directory.
+      {"FromFile", {"file: " + testing::SourceDir() + "/diagrams/examples/measured_input.csv"}},
   };
   return examples;
 }

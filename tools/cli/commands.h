@@ -20,7 +20,6 @@ struct RunArgs {
   // simulation key of the same name (a YAML value: a number, .inf, an expression).
   std::optional<std::string> start_time, stop_time, rel_tol, abs_tol, max_step, output_interval;
   std::optional<std::string> solver;
-  bool events = false;
   bool quiet = false;
   bool plot = false;    // then `wiresim plot` on the output directory
   bool events = false;  // DIR/events.csv

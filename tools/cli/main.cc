@@ -66,7 +66,6 @@ int main(int argc, char** argv) {
                   "override simulation.max_step (auto, a number, or .inf for unbounded)");
   run->add_option("--output-interval", run_args.output_interval,
                   "override simulation.output_interval");
-  run->add_flag("--events", run_args.events, "also write DIR/events.csv");
   run->add_flag("-q,--quiet", run_args.quiet, "no progress bar, no summary");
   run->add_flag("--plot", run_args.plot, "then draw every Scope CSV (as wiresim plot DIR)");
   run->add_flag(

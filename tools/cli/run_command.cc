@@ -84,7 +84,6 @@ SourceLoc ApplyCommandLineSettings(const RunArgs& args, SimulationSettings* s) {
   if (args.solver && !ParseSolverName(*args.solver, &s->solver))
     throw DiagramError(cli,
                        "unknown solver '" + *args.solver + "' (known: bdf, adams, rk4, euler)");
-  if (args.events) throw DiagramError(cli, "--events: events.csv is not written by this build yet");
   bool any = args.start_time || args.stop_time || args.rel_tol || args.abs_tol || args.max_step ||
              args.output_interval || args.solver;
   return any ? cli : s->loc;
