@@ -115,7 +115,9 @@ def test_the_gil_is_released_while_a_run_integrates():
     results = []
 
     def simulate():
-        results.append(wiresim.run(diagram))
+        # 200 s of simulated time: long enough (hundreds of ms) that a main thread locked out
+        # by a held GIL would tick at most once or twice, however fast the machine.
+        results.append(wiresim.run(diagram, stop_time=200))
         done.set()
 
     worker = threading.Thread(target=simulate)
@@ -125,7 +127,7 @@ def test_the_gil_is_released_while_a_run_integrates():
         done.wait(0.001)
     worker.join()
     assert results[0].status == "ok"
-    assert len(ticks) > 20, "the main thread was blocked during the run"
+    assert len(ticks) > 5, "the main thread was blocked during the run"
 
 
 def test_a_scope_as_a_pandas_dataframe(decay):
