@@ -141,7 +141,10 @@ if(WIRESIM_PYTHON)
   set(PYTHON_EXECUTABLE ${WIRESIM_PYTHON3})
   find_package(pybind11 CONFIG QUIET)
 endif()
-if(WIRESIM_PYTHON AND pybind11_FOUND)
+# Not in the sanitizer and fuzzing builds: a sanitized module cannot be loaded into Debian's
+# uninstrumented interpreter (the ASan runtime must come first in the process).
+if(WIRESIM_PYTHON AND pybind11_FOUND AND NOT WIRESIM_SANITIZE AND NOT WIRESIM_TSAN
+   AND NOT WIRESIM_FUZZ)
   # The engine's static libraries go into a shared module: position-independent code.
   set_target_properties(wiresim_engine wiresim_blocks wiresim_analysis PROPERTIES
                         POSITION_INDEPENDENT_CODE ON)
