@@ -148,12 +148,15 @@ if(WIRESIM_PYTHON AND pybind11_FOUND AND NOT WIRESIM_SANITIZE AND NOT WIRESIM_TS
   # The engine's static libraries go into a shared module: position-independent code.
   set_target_properties(wiresim_engine wiresim_blocks wiresim_analysis PROPERTIES
                         POSITION_INDEPENDENT_CODE ON)
-  pybind11_add_module(_wiresim python/wiresim_module.cc python/scope_memory.cc)
+  pybind11_add_module(_wiresim python/wiresim_module.cc python/scope_memory.cc
+                      python/run_facts.cc python/sweep_binding.cc)
   target_link_libraries(_wiresim PRIVATE wiresim_blocks wiresim_engine wiresim_analysis)
   set_target_properties(_wiresim PROPERTIES LIBRARY_OUTPUT_DIRECTORY
                         ${CMAKE_CURRENT_BINARY_DIR}/python/wiresim)
-  configure_file(python/wiresim/__init__.py ${CMAKE_CURRENT_BINARY_DIR}/python/wiresim/__init__.py
-                 COPYONLY)
+  foreach(module __init__ _results _sweep)
+    configure_file(python/wiresim/${module}.py ${CMAKE_CURRENT_BINARY_DIR}/python/wiresim/${module}.py
+                   COPYONLY)
+  endforeach()
   if(WIRESIM_BUILD_TESTS)
     add_test(NAME Python.Pytest
              COMMAND ${WIRESIM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/tests/run_pytest.py

@@ -1,6 +1,7 @@
 // The Python bindings' native part, `wiresim._wiresim` (python/wiresim/__init__.py is the API
 // people use): compile a diagram with --set style overrides, run it with the GIL released while
-// it integrates, keep every Scope's rows in memory, linearize. A diagram error becomes the
+// it integrates, keep every Scope's rows, the events and the run record in memory, linearize,
+// run a sweep (python/sweep_binding.cc). A diagram error becomes the
 // Python exception wiresim.DiagramError carrying file, line and column.
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
@@ -9,10 +10,17 @@
 
 #include <chrono>
 #include <csignal>
+#include <fstream>
+#include <memory>
 
 #include "engine/compiler.h"
+#include "engine/event_log.h"
+#include "engine/output_folder.h"
+#include "engine/run_record.h"
 #include "engine/simulator.h"
+#include "python/run_facts.h"
 #include "python/scope_memory.h"
+#include "python/sweep_binding.h"
 #include "tools/analysis/linearize.h"
 
 namespace py = pybind11;
@@ -86,40 +94,81 @@ py::dict StatsToPython(const SimulationStats& st, double wall) {
   return d;
 }
 
-// Runs a diagram; a failure after the start is a status, as the command line's exit 1 is.
+// A simulation's outcome, in the terms of the command line: a failure after the start is a
+// status (its exit 1), not an exception.
+struct Outcome {
+  SimulationStats stats;
+  std::string status = "ok", message;
+  double end_time = 0;
+  double wall = 0;
+};
+
+// Simulates without the GIL, so other Python threads run while this one integrates.
+Outcome Simulate(Simulator& sim, double start_time) {
+  Outcome o;
+  o.end_time = start_time;
+  auto start = std::chrono::steady_clock::now();
+  py::gil_scoped_release release;
+  try {
+    o.stats = sim.Run();
+    o.end_time = o.stats.final_time;
+    if (o.stats.stopped_by_block) o.status = "stopped", o.message = o.stats.stop_message;
+  } catch (const SimulationError& e) {
+    o.status = "failed", o.message = e.what(), o.end_time = e.time_sec();
+    o.stats = sim.stats();
+  } catch (const std::exception& e) {
+    o.status = "failed", o.message = e.what();
+    o.stats = sim.stats();
+  }
+  o.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return o;
+}
+
+// With an output directory, the files `wiresim run -o DIR --events` leaves there besides the
+// CSVs (which the recorder wrote): events.csv through the engine's own writer, and run.yaml.
+void WriteRunFiles(const std::string& dir, const EventLog& events, const std::string& record) {
+  {
+    EventLog file(dir + "/events.csv");
+    for (const EventRecord& e : events.records()) file.Add(e.time, e.block, e.event, e.detail);
+    file.Flush();
+  }
+  const std::string path = dir + "/run.yaml";
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << record;
+  if (!out.flush()) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+// Runs a diagram: its Scopes, events and run record, and (with output_dir) the files.
 py::dict Run(const std::string& path, const std::vector<std::string>& sets,
              const py::dict& settings, const std::string& output_dir) {
   auto cd = Compile(path, sets);
   ApplySettings(cd->mutable_settings(), settings);
   ScopeMemory memory(*cd);
+  EventLog events;  // in memory
   RunOptions options;
+  std::shared_ptr<OutputFolderLock> lock;
   options.record = !output_dir.empty();
-  if (options.record) options.output_dir = output_dir;
-  options.extra_sinks.push_back(&memory);
-  Simulator sim(*cd, options);
-  SimulationStats stats;
-  std::string status = "ok", message;
-  double end_time = cd->settings().start_time;
-  auto start = std::chrono::steady_clock::now();
-  {
-    py::gil_scoped_release release;  // other Python threads run while this one integrates
-    try {
-      stats = sim.Run();
-      end_time = stats.final_time;
-      if (stats.stopped_by_block) status = "stopped", message = stats.stop_message;
-    } catch (const SimulationError& e) {
-      status = "failed", message = e.what(), end_time = e.time_sec();
-    } catch (const std::exception& e) {
-      status = "failed", message = e.what();
-    }
+  if (options.record) {
+    options.output_dir = output_dir;
+    lock = OutputFolderLock::Acquire(output_dir);  // as the command line: one run per folder
   }
-  double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  options.extra_sinks.push_back(&memory);
+  options.event_log = &events;
+  auto sim = std::make_unique<Simulator>(*cd, options);
+  const Outcome o = Simulate(*sim, cd->settings().start_time);
+  sim.reset();  // the recorder renames the CSVs into place
+  const std::string record = RunRecordYaml({cd.get(), sets, o.stats, o.status == "failed" ? 1 : 0,
+                                            o.status == "failed" ? o.message : ""});
+  if (options.record) WriteRunFiles(output_dir, events, record);
   py::dict result;
-  result["status"] = status;
-  result["message"] = message;
-  result["end_time"] = end_time;
-  result["stats"] = StatsToPython(stats, wall);
+  result["status"] = o.status;
+  result["message"] = o.message;
+  result["end_time"] = o.end_time;
+  result["stats"] = StatsToPython(o.stats, o.wall);
   result["scopes"] = ScopesToPython(memory);
+  result["events"] = EventsToPython(events);
+  result["record"] = YamlToPython(record);
+  result["record_yaml"] = record;
   return result;
 }
 
@@ -169,4 +218,5 @@ PYBIND11_MODULE(_wiresim, m) {
   m.def("run", &Run, py::arg("path"), py::arg("sets"), py::arg("settings"), py::arg("output_dir"));
   m.def("linearize", &Linearize, py::arg("path"), py::arg("sets"));
   m.def("check", &Check, py::arg("path"), py::arg("sets"));
+  m.def("sweep", &Sweep, py::arg("path"), py::arg("jobs"), py::arg("output_dir"));
 }

@@ -8,7 +8,7 @@ packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev li
 packages+=(libsuitesparse-dev)  # KLU for the optimized CVODE (tools/build_sundials.sh)
 # Only the test suite (tools/test.sh passes --test): a headless browser for the report page,
 # pytest for the Python bindings.
-[ "${1:-}" = "--test" ] && packages+=(chromium python3-pytest)
+[ "${1:-}" = "--test" ] && packages+=(chromium python3-pytest python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -6,7 +6,11 @@
     r.status                      # "ok", "stopped" (a Stop block) or "failed"
     t, x = r["compare"].time, r["compare"]["x_smc"]
     r["compare"].to_pandas()      # a DataFrame, when pandas is installed
+    r.events["time"], r.events[0] # the rows of events.csv
+    r.record["statistics"]        # the fields of run.yaml
     lin = d.linearize()           # lin.A, lin.B, lin.C, lin.D as numpy arrays
+    s = wiresim.sweep("diagrams/sweeps/mass_pid.yaml", jobs=2)
+    s["x_end"], s["status"]       # summary.csv's columns as numpy arrays
 
 A diagram that is invalid raises wiresim.DiagramError, which carries file, line and column.
 The run integrates with the GIL released, so other Python threads go on meanwhile.
@@ -14,15 +18,16 @@ docs/python.md has the whole guide.
 """
 import math
 import os
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import _wiresim
+from ._results import Event, Events, Linearization, Result, Scope
+from ._sweep import Message, Summary
 from ._wiresim import DiagramError
 
-__all__ = ["load", "run", "linearize", "Diagram", "Result", "Scope", "Linearization",
-           "DiagramError"]
+__all__ = ["load", "run", "linearize", "sweep", "Diagram", "Result", "Scope", "Events", "Event",
+           "Linearization", "Summary", "Message", "DiagramError"]
 
 
 def _yaml(value):
@@ -49,68 +54,6 @@ def _sets(parameters):
     return [f"{name}={_yaml(value)}" for name, value in (parameters or {}).items()]
 
 
-class Scope:
-    """One Scope's record: `time`, then one column per input, as in its CSV."""
-
-    def __init__(self, name, columns, data):
-        self.name, self.columns, self.data = name, list(columns), data
-
-    @property
-    def time(self):
-        return self.data[:, 0]
-
-    def __getitem__(self, column):
-        try:
-            return self.data[:, self.columns.index(column)]
-        except ValueError:
-            raise KeyError(f"scope {self.name!r} has no column {column!r} "
-                           f"(columns: {', '.join(self.columns)})") from None
-
-    def __len__(self):
-        return self.data.shape[0]
-
-    def to_pandas(self):
-        """A pandas DataFrame with the CSV's columns (pandas must be installed)."""
-        import pandas
-        return pandas.DataFrame(self.data, columns=self.columns)
-
-    def __repr__(self):
-        return f"<Scope {self.name}: {len(self)} rows, columns {self.columns}>"
-
-
-@dataclass
-class Result:
-    """What a run gave: its status, statistics and every Scope's rows."""
-    status: str            # "ok", "stopped" (a Stop block ended it) or "failed"
-    message: str           # why it stopped or failed ("" when ok)
-    end_time: float        # the simulated time reached
-    stats: dict            # steps, rhs_evaluations, events, zero_crossings, ... wall_seconds
-    scopes: dict = field(default_factory=dict)  # name -> Scope
-
-    @property
-    def ok(self):
-        """True unless the simulation failed (a Stop without `fail` is a normal end)."""
-        return self.status != "failed"
-
-    def __getitem__(self, scope):
-        try:
-            return self.scopes[scope]
-        except KeyError:
-            raise KeyError(f"no scope {scope!r} (scopes: {', '.join(self.scopes)})") from None
-
-
-@dataclass
-class Linearization:
-    """x' = A x + B u, y = C x + D u about the initial state (wiresim linearize)."""
-    A: np.ndarray
-    B: np.ndarray
-    C: np.ndarray
-    D: np.ndarray
-    states: list
-    inputs: list
-    outputs: list
-
-
 class Diagram:
     """A diagram file with its parameter overrides, compiled (and so checked) on creation."""
 
@@ -122,11 +65,13 @@ class Diagram:
 
     def run(self, output_dir=None, **settings):
         """Simulates; keyword arguments override simulation settings (stop_time=5,
-        solver="rk4", rel_tol=1e-8, ...). With output_dir the CSVs are written there too."""
+        solver="rk4", rel_tol=1e-8, ...). With output_dir the files of
+        `wiresim run -o DIR --events` are written there too: the CSVs, events.csv, run.yaml."""
         raw = _wiresim.run(self.path, _sets(self.parameters), settings,
                            os.fspath(output_dir) if output_dir else "")
         scopes = {name: Scope(name, columns, data) for name, (columns, data) in raw["scopes"].items()}
-        return Result(raw["status"], raw["message"], raw["end_time"], raw["stats"], scopes)
+        return Result(raw["status"], raw["message"], raw["end_time"], raw["stats"], scopes,
+                      Events(*raw["events"]), raw["record"], raw["record_yaml"])
 
     def linearize(self):
         """A, B, C, D about the initial state: top-level Inports in, top-level Outports out."""
@@ -149,3 +94,16 @@ def run(path, parameters=None, output_dir=None, **settings):
 def linearize(path, parameters=None):
     """load(path, parameters).linearize()."""
     return load(path, parameters).linearize()
+
+
+def sweep(path, jobs=None, output_dir=None):
+    """Carries out every run of the sweep file at `path` (docs/sweeps.md) on `jobs` threads
+    (default: one per core), with the GIL released, and returns its Summary: the columns of
+    summary.csv as numpy arrays, byte for byte what `wiresim sweep` writes (whatever `jobs`).
+    With output_dir the directory `wiresim sweep -o DIR` writes is written too. An invalid sweep
+    file raises DiagramError before any run; a failing run is a row with status failed."""
+    if jobs is not None and int(jobs) < 1:
+        raise ValueError(f"jobs must be at least 1, not {jobs}")
+    raw = _wiresim.sweep(os.fspath(path), int(jobs or 0),
+                         os.fspath(output_dir) if output_dir else "")
+    return Summary(raw["summary"], raw["messages"])

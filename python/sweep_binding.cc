@@ -1,0 +1,104 @@
+#include "python/sweep_binding.h"
+
+#include <algorithm>
+#include <csignal>
+#include <map>
+#include <memory>
+#include <optional>
+#include <thread>
+#include <vector>
+
+#include "engine/sweep_executor.h"
+#include "engine/sweep_output.h"
+#include "engine/sweep_runner.h"
+
+namespace py = pybind11;
+
+namespace wiresim::python {
+
+namespace {
+
+// The rows of every run, in run order whatever order the runs finished in.
+struct SummaryText {
+  std::map<long, std::string> summary, messages;
+
+  void Add(const RunResult& r, const SweepFile& sweep) {
+    summary[r.run] = SummaryRow(sweep, r);
+    messages[r.run] = MessageRow(r);
+  }
+  py::dict ToPython(const SweepFile& sweep) const {
+    std::string s = SummaryHeader(sweep), m = "run,status,message\n";
+    for (const auto& [run, row] : summary) s += row;
+    for (const auto& [run, row] : messages) m += row;
+    py::dict d;
+    d["summary"] = s;
+    d["messages"] = m;
+    return d;
+  }
+};
+
+// Python's signal handlers run only when the interpreter is asked; the sweep asks about ten
+// times a second (ExecuteOptions::tick, on this thread) and stops the runs when one raised.
+class PythonSignals {
+ public:
+  void Check() {
+    if (pending_) return;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      pending_ = std::make_unique<py::error_already_set>();  // fetches the handler's exception
+      flag_ = SIGINT;
+    }
+  }
+  const volatile std::sig_atomic_t* flag() const { return &flag_; }
+  // With the GIL held: raises what the handler raised, if it did.
+  void Rethrow() {
+    if (!pending_) return;
+    pending_->restore();
+    pending_.reset();
+    throw py::error_already_set();
+  }
+
+ private:
+  volatile std::sig_atomic_t flag_ = 0;
+  std::unique_ptr<py::error_already_set> pending_;
+};
+
+}  // namespace
+
+py::dict Sweep(const std::string& path, int jobs, const std::string& output_dir) {
+  const SweepFile sweep = LoadSweepFile(path);
+  SweepRunner runner(sweep);
+  runner.Validate();
+  if (jobs <= 0) jobs = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  std::optional<SweepOutput> output;
+  if (!output_dir.empty()) {
+    output.emplace(sweep, output_dir, [](long) { return true; });
+    output->Begin();
+    WriteInputDigests(output_dir, sweep.path, runner.cache()->Paths());
+  }
+  std::vector<long> runs(static_cast<size_t>(sweep.total_runs()));
+  for (size_t i = 0; i < runs.size(); ++i) runs[i] = static_cast<long>(i);
+
+  SummaryText text;
+  PythonSignals signals;
+  ExecuteOptions options;
+  options.jobs = jobs;
+  options.interrupt = signals.flag();
+  options.tick = [&signals] { signals.Check(); };
+  {
+    py::gil_scoped_release release;  // the workers and this thread run without the GIL
+    ExecuteRuns(runner, runs, options, [&](RunResult r) {
+      text.Add(r, sweep);
+      if (output) output->Add(r);
+    });
+    if (output) {
+      output->Finish();
+      // Diagram files a run's values named (a grid over a subsystem's file) were read too.
+      WriteInputDigests(output_dir, sweep.path, runner.cache()->Paths());
+    }
+  }
+  signals.Rethrow();
+  return text.ToPython(sweep);
+}
+
+}  // namespace wiresim::python
