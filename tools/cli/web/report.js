@@ -1,7 +1,7 @@
 // wiresim report: every Scope as zoomable uPlot charts, a panel per signal, from the JSON embedded in the page.
 // The page records on <body> how many series it was asked to draw and how many uPlot drew
 // (data-series-expected, data-series-drawn) and the errors it met (data-errors), so that a
-// headless browser can check it (tests/web/report_test.py).
+// headless browser can check it (tests/report_test.py).
 (function () {
   "use strict";
   const palette = ["#1f5fa8", "#c0392b", "#2e8b57", "#8e44ad", "#d35400", "#16a085",
