@@ -338,11 +338,21 @@ std::string DescribeCycle(const FlatDiagram& d, const std::vector<int>& comp, in
     seen.insert(v);
     path.push_back(v);
   }
+  // A message names the first wires of the cycle and counts the rest: a loop through 100,000
+  // blocks gave a 2 MB message.
+  constexpr size_t kMaxWiresNamed = 12;  // and the last one
   std::string s;
-  for (int e : via_edge) {
-    const FlatEdge& edge = d.edges[e];
+  const bool cut = via_edge.size() > kMaxWiresNamed + 1;
+  for (size_t k = 0; k < via_edge.size() && (!cut || k < kMaxWiresNamed); ++k) {
+    const FlatEdge& edge = d.edges[via_edge[k]];
     s += (s.empty() ? "" : " -> ") + PortName(d, edge.src_block, edge.src_port, true) + " -> " +
          PortName(d, edge.dst_block, edge.dst_port, false);
+  }
+  if (cut) {
+    const FlatEdge& last = d.edges[via_edge.back()];  // the wire that closes the cycle
+    s += " -> ... (" + std::to_string(via_edge.size() - kMaxWiresNamed - 1) + " more wires) -> " +
+         PortName(d, last.src_block, last.src_port, true) + " -> " +
+         PortName(d, last.dst_block, last.dst_port, false);
   }
   return s;
 }

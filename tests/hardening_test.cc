@@ -3,6 +3,7 @@
 // runs are deterministic. docs/reliability.md lists each case with its test here.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <thread>
 
@@ -246,12 +248,79 @@ TEST(OutputErrors, WriteErrorMidRunExitsOneAndKeepsWholeRows) {
 }
 
 // ---- hostile input ----
+//
+// No wall-clock limits here: a test that asserts seconds fails on a loaded machine and under
+// AddressSanitizer, and passes a slow algorithm on a fast one. Each size test instead measures
+// the work of one size and of four times that size, in CPU time of the same test (a child
+// process's rusage, or this thread's clock), and bounds the ratio: linear work gives about 4,
+// the quadratic algorithms these tests were written against give about 16. The sizes are small
+// enough that the pair costs well under a second in Release.
 
-// Generous bounds: the suite also runs under AddressSanitizer, several times slower.
-constexpr double kSeconds = 60;
+// A sanitized build: memory per element is several times larger (shadow memory, redzones).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
 
-double Seconds(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+// n times 4 costs at most this many times n: between linear (4) and quadratic (16), with room
+// for the noise of CPU time on a loaded machine.
+constexpr double kLinearRatioBound = 8;
+
+struct ChildUsage {
+  int exit_status = -1;
+  double cpu_seconds = 0;  // user + system
+  long peak_kb = 0;        // peak resident set size
+  std::string err;
+};
+
+// Runs `wiresim args...` in a child process and returns its own rusage (wait4, not
+// RUSAGE_CHILDREN, which would mix in every earlier child).
+ChildUsage RunMeasured(const std::vector<std::string>& args) {
+  std::string dir = TempDir();
+  std::string err_path = dir + "/stderr";
+  pid_t pid = fork();
+  if (pid == 0) {
+    int fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 2);
+    int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    std::vector<char*> argv{const_cast<char*>(WIRESIM_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(WIRESIM_BINARY, argv.data());
+    ::_exit(127);
+  }
+  ChildUsage u;
+  int status = 0;
+  struct rusage ru {};
+  ::wait4(pid, &status, 0, &ru);
+  u.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  u.cpu_seconds = ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + ru.ru_stime.tv_sec +
+                  ru.ru_stime.tv_usec * 1e-6;
+  u.peak_kb = ru.ru_maxrss;
+  u.err = ReadAll(err_path);
+  return u;
+}
+
+// Runs a diagram text with `wiresim run -q` in a child process, its CSVs into `out_dir`.
+ChildUsage RunTextMeasured(const std::string& yaml, const std::string& out_dir = "") {
+  std::string dir = TempDir();
+  std::string path = Write(dir, "d.yaml", yaml);
+  return RunMeasured({"run", "-q", path, "-o", out_dir.empty() ? dir + "/out" : out_dir});
+}
+
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
 std::string GainChain(int n) {
@@ -268,48 +337,99 @@ std::string GainChain(int n) {
   return s;
 }
 
-TEST(Hostile, HundredThousandBlocksRunInSeconds) {
-  auto start = std::chrono::steady_clock::now();
-  auto r = testing::RunYaml(GainChain(100000));
-  EXPECT_EQ(r.exit_status, 0) << r.error;
-  ASSERT_EQ(r.scopes.count("scope"), 1u);
-  EXPECT_EQ(r.scopes["scope"].rows.size(), 2u);
-  EXPECT_LT(Seconds(start), kSeconds);
+// Was: 100,000 blocks in over 120 s (a duplicate-key scan per key, a whole propagation pass per
+// block of a backwards-listed chain, a "cannot resolve the width" past 100,000 passes).
+TEST(Hostile, LongGainChainCostGrowsLinearly) {
+  const int n = 4000;
+  std::string out = TempDir() + "/out";
+  ChildUsage small = RunTextMeasured(GainChain(n));
+  ChildUsage large = RunTextMeasured(GainChain(4 * n), out);
+  ASSERT_EQ(small.exit_status, 0) << small.err;
+  ASSERT_EQ(large.exit_status, 0) << large.err;
+  const double ratio = large.cpu_seconds / std::max(small.cpu_seconds, 1e-3);
+  std::cout << "gain chain: " << small.cpu_seconds << " s CPU at " << n << " blocks, "
+            << large.cpu_seconds << " s at " << 4 * n << " (ratio " << ratio << ")\n";
+  EXPECT_LT(ratio, kLinearRatioBound) << n << " blocks: " << small.cpu_seconds << " s CPU; "
+                                      << 4 * n << " blocks: " << large.cpu_seconds << " s CPU";
+  // The width of the far end was resolved and the run went through: one row per output time.
+  testing::ScopeData d = testing::ReadCsv(out + "/scope.csv");
+  EXPECT_EQ(d.rows.size(), 2u);
 }
 
-TEST(Hostile, AlgebraicLoopThroughHundredThousandBlocksIsDescribedQuickly) {
-  const int n = 100000;
-  std::string s =
-      "wiresim: 1\nsimulation: {algebraic_loops: error}\nblocks:\n"
-      "  s: {type: Sum, signs: '++'}\n  c: {type: Constant, value: 1}\n";
+std::string LoopThroughGains(int n, const std::string& policy) {
+  std::string s = "wiresim: 1\nsimulation: {algebraic_loops: " + policy +
+                  "}\nblocks:\n  s: {type: Sum, signs: '++'}\n  c: {type: Constant, value: 1}\n";
   for (int i = 0; i < n; ++i) s += "  g" + std::to_string(i) + ": {type: Gain, gain: 0.5}\n";
   s += "connections:\n  - c -> s.in1\n  - s -> g0\n";
   for (int i = 0; i + 1 < n; ++i)
     s += "  - g" + std::to_string(i) + " -> g" + std::to_string(i + 1) + "\n";
   s += "  - g" + std::to_string(n - 1) + " -> s.in2\n";
-  auto start = std::chrono::steady_clock::now();
-  std::string err = CompileError(s);
-  EXPECT_NE(err.find("algebraic loop through 100001 blocks"), std::string::npos)
-      << err.substr(0, 300);
-  EXPECT_LT(Seconds(start), kSeconds);
-  // With 'solve', so large a loop is refused rather than planned for hours.
-  s.replace(s.find("algebraic_loops: error"), 22, "algebraic_loops: solve");
-  err = CompileError(s);
-  EXPECT_NE(err.find("at most 10000 are solved"), std::string::npos) << err.substr(0, 300);
+  return s;
 }
 
-TEST(Hostile, TenMegabyteFile) {
+// Was: a loop through 100,001 blocks took over 120 s to describe (every edge scanned at every
+// step of the walk around the cycle), and the message listed all 100,001 of them.
+TEST(Hostile, LongAlgebraicLoopIsDescribedInLinearTimeAndFewWords) {
+  const int n = 4000;
+  std::string small_text = LoopThroughGains(n, "error");
+  std::string large_text = LoopThroughGains(4 * n, "error");
+  double t0 = ThreadCpuSeconds();
+  std::string small = CompileError(small_text);
+  double t1 = ThreadCpuSeconds();
+  std::string large = CompileError(large_text);
+  double t2 = ThreadCpuSeconds();
+  EXPECT_NE(large.find("algebraic loop through 16001 blocks: s.out -> g0.in -> g0.out -> g1.in"),
+            std::string::npos)
+      << large.substr(0, 300);
+  EXPECT_NE(small.find("algebraic loop through 4001 blocks"), std::string::npos)
+      << small.substr(0, 300);
+  const double ratio = (t2 - t1) / std::max(t1 - t0, 1e-3);
+  std::cout << "loop: " << t1 - t0 << " s CPU at " << n << " blocks, " << t2 - t1 << " s at "
+            << 4 * n << " (ratio " << ratio << ")\n";
+  EXPECT_LT(ratio, kLinearRatioBound)
+      << n << " blocks: " << t1 - t0 << " s CPU; " << 4 * n << " blocks: " << t2 - t1 << " s CPU";
+  // The message names the start of the cycle and how much it left out, not every block.
+  EXPECT_LT(large.size(), 2000u) << large.substr(0, 3000);
+  EXPECT_NE(large.find("more"), std::string::npos) << large.substr(0, 3000);
+  // With 'solve', a loop past the limit is refused rather than planned for hours.
+  std::string err = CompileError(LoopThroughGains(10001, "solve"));
+  EXPECT_NE(err.find("algebraic loop through 10002 blocks (at most 10000 are solved"),
+            std::string::npos)
+      << err.substr(0, 300);
+}
+
+std::string LongNumericList(int count) {
   std::string s =
       "wiresim: 1\nsimulation: {stop_time: 0.01, output_interval: 0.01}\nblocks:\n"
       "  c: {type: Constant, value: [";
-  for (int i = 0; i < 1600000; ++i) s += (i ? ", " : "") + std::to_string(i % 1000) + ".5";
+  for (int i = 0; i < count; ++i) s += (i ? ", " : "") + std::to_string(i % 1000) + ".5";
   s += "]}\n  k: {type: Gain, gain: 2}\n  t: {type: Terminator}\nconnections:\n  - c -> k\n"
        "  - k -> t\n";
-  ASSERT_GT(s.size(), 10u << 20);
-  auto start = std::chrono::steady_clock::now();
-  auto r = testing::RunYaml(s);
-  EXPECT_EQ(r.exit_status, 0) << r.error;
-  EXPECT_LT(Seconds(start), kSeconds);
+  return s;
+}
+
+// Was Hostile.TenMegabyteFile, a 60 s limit on 1.6 million numbers (2.9 s and 567 MB alone,
+// over 60 s under load). The same diagram at 50,000 and 200,000 numbers: CPU linear in the
+// count, and memory per number bounded.
+TEST(Hostile, LongNumericListCostGrowsLinearly) {
+  const int n = 50000;
+  ChildUsage small = RunTextMeasured(LongNumericList(n));
+  ChildUsage large = RunTextMeasured(LongNumericList(4 * n));
+  ASSERT_EQ(small.exit_status, 0) << small.err;
+  ASSERT_EQ(large.exit_status, 0) << large.err;
+  const double ratio = large.cpu_seconds / std::max(small.cpu_seconds, 1e-3);
+  std::cout << "numeric list: " << small.cpu_seconds << " s CPU at " << n << " numbers, "
+            << large.cpu_seconds << " s at " << 4 * n << " (ratio " << ratio << ")\n";
+  EXPECT_LT(ratio, kLinearRatioBound) << n << " numbers: " << small.cpu_seconds << " s CPU; "
+                                      << 4 * n << " numbers: " << large.cpu_seconds << " s CPU";
+  const double bytes_per_number = (large.peak_kb - small.peak_kb) * 1024.0 / (3.0 * n);
+  std::cout << "numeric list: " << bytes_per_number << " bytes per number (" << small.peak_kb
+            << " KB at " << n << ", " << large.peak_kb << " KB at " << 4 * n << ")\n";
+  // About 350 bytes per number today (the YAML tree's node per number dominates); the bound
+  // catches a copy too many. docs/reliability.md has the numbers.
+  if (!kSanitized) {
+    EXPECT_LT(bytes_per_number, 1000) << large.peak_kb << " KB";
+  }
 }
 
 TEST(Hostile, NestingTenThousandDeepIsAnError) {
@@ -330,10 +450,9 @@ TEST(Hostile, AliasBombIsAnError) {
     s += "]\n";
   }
   s += "blocks:\n  t: {type: Terminator}\n";
-  auto start = std::chrono::steady_clock::now();
+  // 10^10 nodes if expanded; the copy stops at the 1,000,000-node limit.
   EXPECT_NE(CompileError(s).find("YAML aliases expand to more than 1000000 nodes"),
             std::string::npos);
-  EXPECT_LT(Seconds(start), kSeconds);
 }
 
 TEST(Hostile, AliasChainDeeperThanTheParserAllowsIsAnError) {
@@ -412,12 +531,20 @@ TEST(Hostile, NonFiniteParametersWhereTheyMakeNoSense) {
   expect("  x: {type: UniformNoise, sample_time: .inf}\n" + t, "sample_time");
 }
 
+// Peak resident memory of this process so far, in KB.
+long PeakKb() {
+  struct rusage ru {};
+  getrusage(RUSAGE_SELF, &ru);
+  return ru.ru_maxrss;
+}
+
 TEST(Hostile, WidthsAndCountsOfTenToTheNine) {
+  // Each used to allocate gigabytes (or overflow) before it was refused: the peak memory of the
+  // test process must not grow by more than 100 MB over all of them.
+  const long peak_before = PeakKb();
   auto expect = [](const std::string& yaml, const std::string& needle) {
-    auto start = std::chrono::steady_clock::now();
     std::string err = CompileError("wiresim: 1\nblocks:\n" + yaml);
     EXPECT_NE(err.find(needle), std::string::npos) << yaml << "\n" << err;
-    EXPECT_LT(Seconds(start), 5) << yaml;
   };
   const std::string t = "  t: {type: Terminator}\nconnections:\n  - x -> t\n";
   expect("  x: {type: Inport, width: 1e9}\n" + t, "between 1 and 1e8");
@@ -443,6 +570,7 @@ TEST(Hostile, WidthsAndCountsOfTenToTheNine) {
   for (int i = 0; i < 10; ++i)
     many += "  - i" + std::to_string(i) + " -> t" + std::to_string(i) + "\n";
   expect(many, "more than 1e8 elements");
+  EXPECT_LT(PeakKb() - peak_before, 100 * 1024) << "KB of peak memory";
 }
 
 TEST(Hostile, TooManyStatesForTheDenseSolversIsAClearFailure) {
