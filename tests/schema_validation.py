@@ -110,12 +110,15 @@ def main():
         kind = "sweep" if isinstance(document, dict) and "wiresim_sweep" in document else "diagram"
         if kind == "diagram" and not (isinstance(document, dict) and "wiresim" in document):
             continue  # not a wiresim file (a CI configuration, say)
+        if path.parent.name == "sweeps" and kind != "sweep":
+            failures.append(f"{path.relative_to(source)}: in a sweeps folder but no sweep file")
         errors = list((sweep if kind == "sweep" else diagram).iter_errors(document))
         checked[kind] += 1
         for e in errors:
             failures.append(f"{path.relative_to(source)}: {'/'.join(map(str, e.path))}: {e.message}")
-    if checked["diagram"] < 20:
-        failures.append(f"only {checked['diagram']} repository diagrams found")
+    if checked["diagram"] < 20 or checked["sweep"] < 1:
+        failures.append(f"only {checked['diagram']} repository diagrams and {checked['sweep']} "
+                        "sweeps found")
     for name, v, good, wrong in (("diagram", diagram, GOOD, WRONG_DIAGRAMS),
                                  ("sweep", sweep, GOOD_SWEEP, WRONG_SWEEPS)):
         for e in v.iter_errors(yaml.safe_load(good)):
