@@ -158,11 +158,14 @@ if(WIRESIM_PYTHON AND pybind11_FOUND AND NOT WIRESIM_SANITIZE AND NOT WIRESIM_TS
                    COPYONLY)
   endforeach()
   if(WIRESIM_BUILD_TESTS)
-    add_test(NAME Python.Pytest
-             COMMAND ${WIRESIM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/tests/run_pytest.py
-                     ${CMAKE_CURRENT_SOURCE_DIR}/python/tests)
-    set_tests_properties(Python.Pytest PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT
-      "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}/python;WIRESIM_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR};WIRESIM_BINARY=$<TARGET_FILE:wiresim>")
+    # One ctest per pytest file, so that ctest -j runs them side by side.
+    foreach(suite wiresim events_and_sweeps docs_examples)
+      add_test(NAME Python.${suite}
+               COMMAND ${WIRESIM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python/tests/run_pytest.py
+                       ${CMAKE_CURRENT_SOURCE_DIR}/python/tests/test_${suite}.py)
+      set_tests_properties(Python.${suite} PROPERTIES SKIP_RETURN_CODE 77 ENVIRONMENT
+        "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}/python;WIRESIM_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR};WIRESIM_BINARY=$<TARGET_FILE:wiresim>")
+    endforeach()
   endif()
 endif()
 

@@ -1,9 +1,7 @@
 #include "python/sweep_binding.h"
 
 #include <algorithm>
-#include <csignal>
 #include <map>
-#include <memory>
 #include <optional>
 #include <thread>
 #include <vector>
@@ -11,6 +9,7 @@
 #include "engine/sweep_executor.h"
 #include "engine/sweep_output.h"
 #include "engine/sweep_runner.h"
+#include "python/python_signals.h"
 
 namespace py = pybind11;
 
@@ -35,32 +34,6 @@ struct SummaryText {
     d["messages"] = m;
     return d;
   }
-};
-
-// Python's signal handlers run only when the interpreter is asked; the sweep asks about ten
-// times a second (ExecuteOptions::tick, on this thread) and stops the runs when one raised.
-class PythonSignals {
- public:
-  void Check() {
-    if (pending_) return;
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) {
-      pending_ = std::make_unique<py::error_already_set>();  // fetches the handler's exception
-      flag_ = SIGINT;
-    }
-  }
-  const volatile std::sig_atomic_t* flag() const { return &flag_; }
-  // With the GIL held: raises what the handler raised, if it did.
-  void Rethrow() {
-    if (!pending_) return;
-    pending_->restore();
-    pending_.reset();
-    throw py::error_already_set();
-  }
-
- private:
-  volatile std::sig_atomic_t flag_ = 0;
-  std::unique_ptr<py::error_already_set> pending_;
 };
 
 }  // namespace

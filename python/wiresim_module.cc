@@ -18,6 +18,7 @@
 #include "engine/output_folder.h"
 #include "engine/run_record.h"
 #include "engine/simulator.h"
+#include "python/python_signals.h"
 #include "python/run_facts.h"
 #include "python/scope_memory.h"
 #include "python/sweep_binding.h"
@@ -103,7 +104,8 @@ struct Outcome {
   double wall = 0;
 };
 
-// Simulates without the GIL, so other Python threads run while this one integrates.
+// Simulates without the GIL, so other Python threads run while this one integrates. An
+// interrupt (Ctrl-C, seen by `signals`) is rethrown by the caller once it holds the GIL.
 Outcome Simulate(Simulator& sim, double start_time) {
   Outcome o;
   o.end_time = start_time;
@@ -116,6 +118,8 @@ Outcome Simulate(Simulator& sim, double start_time) {
   } catch (const SimulationError& e) {
     o.status = "failed", o.message = e.what(), o.end_time = e.time_sec();
     o.stats = sim.stats();
+  } catch (const InterruptedError& e) {
+    o.status = "interrupted", o.end_time = e.time_sec();
   } catch (const std::exception& e) {
     o.status = "failed", o.message = e.what();
     o.stats = sim.stats();
@@ -154,9 +158,13 @@ py::dict Run(const std::string& path, const std::vector<std::string>& sets,
   }
   options.extra_sinks.push_back(&memory);
   options.event_log = &events;
+  PythonSignals signals;
+  options.interrupt = signals.flag();
+  options.progress = [&signals](double) { signals.Check(); };
   auto sim = std::make_unique<Simulator>(*cd, options);
   const Outcome o = Simulate(*sim, cd->settings().start_time);
-  sim.reset();  // the recorder renames the CSVs into place
+  sim.reset();  // the recorder renames the CSVs into place (an interrupted run's rows too)
+  signals.Rethrow();
   const std::string record = RunRecordYaml({cd.get(), sets, o.stats, o.status == "failed" ? 1 : 0,
                                             o.status == "failed" ? o.message : ""});
   if (options.record) WriteRunFiles(output_dir, events, record);

@@ -145,3 +145,21 @@ def test_unknown_scope_and_column_name_what_there_is(decay):
         r["nope"]
     with pytest.raises(KeyError, match="columns: time, x"):
         r["scope"]["y"]
+
+
+def test_ctrl_c_stops_a_run_and_keeps_its_rows(tmp_path):
+    import _thread
+    diagram = SOURCE / "diagrams/fig5_nominal.yaml"
+    timer = threading.Timer(0.3, _thread.interrupt_main)  # as Ctrl-C does, in the main thread
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            wiresim.run(diagram, stop_time=1e6, output_dir=tmp_path / "out")  # hours of work
+    finally:
+        timer.cancel()
+    rows = (tmp_path / "out/compare.csv").read_text().splitlines()
+    assert rows[0].startswith("time,") and 1 < len(rows) < 1e8
+    last = rows[-1].split(",")
+    # A whole row, short of the stop time (on a loaded machine the interrupt may come as early
+    # as the first row).
+    assert len(last) == len(rows[0].split(",")) and 0 <= float(last[0]) < 1e6
