@@ -6,6 +6,8 @@
 #pragma once
 
 #include <memory>
+#include <set>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,17 @@ struct CompileOptions {
   // file that uses itself twice per level grows exponentially (31 files of 5 lines: 2^30
   // leaves), and must be a located error long before memory runs out.
   long max_blocks = 1000000;
+  // Parameter re-binding (engine/rebind.h): when set, FlattenDiagram flattens partially. Only
+  // the leaf blocks whose parameters these override names can reach (directly, through the
+  // workspaces' expressions, or through a subsystem's parameters) are instantiated, and no
+  // connection is resolved. A name that reaches a Subsystem's `file` throws StructuralChange.
+  const std::set<std::string>* varying = nullptr;
+};
+
+// A partial flatten found that the varying names change which files make up the diagram.
+class StructuralChange : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // Every error is a located DiagramError.

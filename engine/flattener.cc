@@ -6,6 +6,7 @@
 // within the file that writes them, a subsystem's ports mapping onto its Inport and Outport
 // blocks.
 #include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -27,6 +28,7 @@ struct ParamOverride {
   const Workspace* workspace;  // evaluate in this workspace; nullptr: the file's own
   SourceLoc loc;               // of the override's name, for "no such parameter"
   bool used = false;
+  bool varies = false;  // a partial flatten (re-binding): the value may differ from the compiled
 };
 
 // A block parameter set from the command line: "block.param" or deeper through subsystems.
@@ -35,6 +37,7 @@ struct BlockOverride {
   YNode value;
   SourceLoc loc;
   bool used = false;
+  bool varies = false;
 };
 
 struct FileOverrides {
@@ -59,6 +62,32 @@ std::string JoinNames(const std::vector<std::string>& names) {
   std::string s;
   for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
   return s;
+}
+
+// True when an identifier of `node` (any scalar, any depth) is one of `names`: whether a value
+// can depend on them. It over-approximates (a text that merely looks like a name counts), which
+// only makes a re-binding re-instantiate one block too many.
+bool MentionsAny(const YNode& node, const std::set<std::string>& names) {
+  if (names.empty()) return false;
+  if (node.is_scalar()) {
+    const std::string& text = node.scalar();
+    auto is_start = [](char c) { return std::isalpha(static_cast<unsigned char>(c)) || c == '_'; };
+    auto is_part = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+    for (size_t i = 0; i < text.size();) {
+      if (!is_start(text[i])) {
+        ++i;
+        continue;
+      }
+      size_t j = i;
+      while (j < text.size() && is_part(text[j])) ++j;
+      if (names.count(text.substr(i, j - i))) return true;
+      i = j;
+    }
+    return false;
+  }
+  for (const YNode& item : node.items())
+    if (MentionsAny(item, names)) return true;
+  return false;
 }
 
 std::string Trim(const std::string& s) {
@@ -87,6 +116,7 @@ class Flattener {
     workspaces_.push_back(std::make_unique<Workspace>());
     Workspace& ws = *workspaces_.back();
     EvaluateWorkspace(file, overrides, ws);
+    if (partial()) TaintWorkspace(file, overrides, ws);
     if (depth == 0) {
       out_->name = file.name;
       out_->path = path;
@@ -103,6 +133,7 @@ class Flattener {
         block_sets = it->second;
       }
       LocalEntity entity = InstantiateBlock(file, entry, prefix, ws, block_sets, depth);
+      if (entity.leaf < 0 && entity.type.empty()) continue;  // a partial flatten skipped it
       if (entity.leaf >= 0) {
         const FlatBlock& fb = out_->blocks[entity.leaf];
         if (fb.role == StructuralRole::kInport) ports.inputs.push_back({entry.name, entity.leaf});
@@ -117,7 +148,8 @@ class Flattener {
           throw DiagramError(o.loc,
                              "--set: '" + file.path + "' has no block '" + prefix + name + "'");
 
-    for (const ConnectionEntry& c : file.connections) AddConnection(c, local, prefix);
+    if (!partial())
+      for (const ConnectionEntry& c : file.connections) AddConnection(c, local, prefix);
     return ports;
   }
 
@@ -145,6 +177,13 @@ class Flattener {
     }
   }
 
+  // A partial flatten: marks the top-level overrides whose names vary.
+  static void MarkVarying(const std::set<std::string>& varying, FileOverrides* top) {
+    for (auto& [name, o] : top->params) o.varies = varying.count(name) > 0;
+    for (auto& [block, list] : top->blocks)
+      for (BlockOverride& o : list) o.varies = varying.count(block + "." + o.path) > 0;
+  }
+
  private:
   static constexpr int kMaxDepth = 2000;
 
@@ -157,6 +196,28 @@ class Flattener {
     for (size_t i = 0; i < options_.simulation->size(); ++i)
       merged.Set(options_.simulation->keys()[i], options_.simulation->items()[i]);
     return ReadSimulationSettings(&merged, ws, file_loc);
+  }
+
+  bool partial() const { return options_.varying != nullptr; }
+
+  // A partial flatten: the names of `ws` whose values may differ from the compiled diagram's
+  // (an override that varies, or an expression over such names), in the order defined.
+  void TaintWorkspace(const DiagramFile& file, const FileOverrides& overrides,
+                      const Workspace& ws) {
+    std::set<std::string>& tainted = tainted_[&ws];
+    if (file.parameters == nullptr) return;
+    for (size_t i = 0; i < file.parameters->size(); ++i) {
+      const std::string& name = file.parameters->keys()[i].scalar();
+      auto it = overrides.params.find(name);
+      // An override from a parent's mapping carries its taint from the parent's workspace; one
+      // from the command line (or a sweep) is evaluated here, over the names before it.
+      const bool from_parent = it != overrides.params.end() && it->second.workspace != nullptr;
+      const YNode& node =
+          it != overrides.params.end() ? it->second.value : file.parameters->items()[i];
+      if ((it != overrides.params.end() && it->second.varies) ||
+          (!from_parent && MentionsAny(node, tainted)))
+        tainted.insert(name);
+    }
   }
 
   void EvaluateWorkspace(const DiagramFile& file, FileOverrides& overrides, Workspace& ws) {
@@ -226,8 +287,14 @@ class Flattener {
       }
     }
 
-    if (entry.type == kSubsystemType)
+    if (entry.type == kSubsystemType) {
+      for (const BlockOverride& o : sets)
+        if (partial() && o.varies && o.path.find('.') == std::string::npos)
+          throw StructuralChange("parameter '" + o.path + "' of subsystem '" + full_name +
+                                 "' may change");
       return InstantiateSubsystem(file, entry, params, ws, deeper, full_name, depth);
+    }
+    if (partial() && !BlockVaries(params, sets, ws)) return {};
 
     BlockParams bp(full_name, &ws);
     bp.set_diagram_path(file.path);
@@ -257,6 +324,14 @@ class Flattener {
     return entity;
   }
 
+  // A partial flatten: whether the block's parameters may differ from the compiled diagram's.
+  bool BlockVaries(const YNode& params, const std::vector<BlockOverride>& sets,
+                   const Workspace& ws) {
+    for (const BlockOverride& o : sets)
+      if (o.varies) return true;
+    return MentionsAny(params, tainted_[&ws]);
+  }
+
   LocalEntity InstantiateSubsystem(const DiagramFile& file, const BlockEntry& entry,
                                    const YNode& params, const Workspace& ws,
                                    const std::vector<BlockOverride>& deeper,
@@ -281,20 +356,38 @@ class Flattener {
       }
     }
     FileOverrides child;
+    bool child_varies = false;
     if (const YNode* p = params.Find("parameters"); p != nullptr && !p->is_null()) {
       RequireMapping(*p, "parameter 'parameters' of block '" + full_name + "'");
-      for (size_t i = 0; i < p->size(); ++i)
-        child.params[p->keys()[i].scalar()] = {p->items()[i], &ws, p->keys()[i].loc()};
+      for (size_t i = 0; i < p->size(); ++i) {
+        ParamOverride& o = child.params[p->keys()[i].scalar()];
+        o = {p->items()[i], &ws, p->keys()[i].loc()};
+        o.varies = partial() && MentionsAny(o.value, tainted_[&ws]);
+        child_varies = child_varies || o.varies;
+      }
     }
     for (const BlockOverride& o : deeper) {
       size_t dot = o.path.find('.');
+      child_varies = child_varies || o.varies;
       if (dot == std::string::npos) {
         // --set SUB.NAME=VALUE: a parameter of the subsystem's workspace, read as YAML and
         // evaluated there, over the names before it (as --set NAME=VALUE at the top level).
         child.params[o.path] = {o.value, nullptr, o.loc};
+        child.params[o.path].varies = o.varies;
         continue;
       }
       child.blocks[o.path.substr(0, dot)].push_back({o.path.substr(dot + 1), o.value, o.loc});
+      child.blocks[o.path.substr(0, dot)].back().varies = o.varies;
+    }
+    if (partial()) {
+      // Which file the subsystem is decides the structure: no re-binding can change it.
+      if (MentionsAny(*file_node, tainted_[&ws]))
+        throw StructuralChange("the file of subsystem '" + full_name + "' may change");
+      if (!child_varies) {
+        LocalEntity untouched;
+        untouched.type = kSubsystemType;
+        return untouched;  // nothing inside can differ
+      }
     }
     include_stack_.push_back(canonical);
     LocalEntity entity;
@@ -541,6 +634,7 @@ class Flattener {
   long instantiated_ = 0;  // blocks so far, against options_.max_blocks
   std::vector<std::unique_ptr<Workspace>> workspaces_;
   std::vector<std::string> include_stack_;
+  std::map<const Workspace*, std::set<std::string>> tainted_;  // a partial flatten's
 };
 
 }  // namespace
@@ -551,6 +645,7 @@ FlatDiagram FlattenDiagram(const std::string& path, const CompileOptions& option
   for (const std::string& s : options.sets) Flattener::AddSet(s, &top);
   for (const ValueOverride& o : options.overrides)
     Flattener::AddOverride(o.name, o.value, o.loc, &top);
+  if (options.varying != nullptr) Flattener::MarkVarying(*options.varying, &top);
   Flattener flattener(&flat, options);
   std::error_code ec;
   std::string canonical = std::filesystem::weakly_canonical(path, ec).string();

@@ -25,13 +25,14 @@ struct WorkQueue {
 
 void Work(const SweepRunner& runner, const std::vector<long>& runs, const ExecuteOptions& options,
           WorkQueue& q) {
+  SweepWorker worker;
   while (true) {
     if (options.interrupt && *options.interrupt) break;
     const size_t k = q.next.fetch_add(1);
     if (k >= runs.size()) break;
     RunResult r;
     try {
-      r = runner.Run(runs[k], options.interrupt);
+      r = runner.Run(runs[k], options.interrupt, options.rebind ? &worker : nullptr);
     } catch (const InterruptedError&) {
       std::lock_guard<std::mutex> lock(q.mutex);
       q.interrupted = true;

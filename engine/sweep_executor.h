@@ -13,6 +13,9 @@ namespace wiresim {
 
 struct ExecuteOptions {
   int jobs = 1;
+  // Each worker thread compiles the diagram once and re-binds it per run (engine/rebind.h);
+  // false compiles every run anew (the same results, slower: a check of re-binding).
+  bool rebind = true;
   // Set by a signal handler: running runs stop (their results are dropped), no new one starts.
   const volatile std::sig_atomic_t* interrupt = nullptr;
   // Called on the calling thread about ten times a second (progress bars).

@@ -95,13 +95,18 @@ const char* RunStatusName(RunStatus s) {
 SweepRunner::SweepRunner(const SweepFile& sweep)
     : sweep_(sweep), cache_(std::make_shared<DiagramFileCache>()) {}
 
+CompileOptions SweepRunner::BaseOptions() const {
+  CompileOptions options;
+  options.simulation = sweep_.simulation;
+  options.file_cache = cache_;
+  return options;
+}
+
 void SweepRunner::Validate() {
   cache_->Load(sweep_.diagram, sweep_.diagram_loc);
   CheckSweepNames(sweep_, *cache_);
-  CompileOptions options;
+  CompileOptions options = BaseOptions();
   options.overrides = SetOverrides(sweep_);
-  options.simulation = sweep_.simulation;
-  options.file_cache = cache_;
   std::unique_ptr<CompiledDiagram> cd = CompileDiagramFile(sweep_.diagram, options);
   ValidateSettings(cd->settings(), cd->settings().loc);
   for (const SweepMetric& m : sweep_.metrics) CheckMetricColumn(m, *cd);
@@ -112,20 +117,27 @@ void SweepRunner::Validate() {
   }
 }
 
-RunResult SweepRunner::Run(long run, const volatile std::sig_atomic_t* interrupt) const {
+RunResult SweepRunner::Run(long run, const volatile std::sig_atomic_t* interrupt,
+                           SweepWorker* worker) const {
   RunResult r;
   r.run = run;
   const RunPoint point = MakeRunPoint(sweep_, run);
   auto data = std::make_unique<ScopeData>();
-  std::unique_ptr<CompiledDiagram> cd;
+  std::unique_ptr<CompiledDiagram> own;
+  CompiledDiagram* cd = nullptr;
   std::unique_ptr<ScopeCapture> capture;
   std::unique_ptr<Simulator> sim;
   try {
-    CompileOptions options;
-    options.overrides = RunOverrides(sweep_, point);
-    options.simulation = sweep_.simulation;
-    options.file_cache = cache_;
-    cd = CompileDiagramFile(sweep_.diagram, options);
+    if (worker != nullptr) {
+      if (!worker->diagram)
+        worker->diagram = std::make_unique<RebindableDiagram>(sweep_.diagram, BaseOptions());
+      cd = &worker->diagram->Bind(RunOverrides(sweep_, point));
+    } else {
+      CompileOptions options = BaseOptions();
+      options.overrides = RunOverrides(sweep_, point);
+      own = CompileDiagramFile(sweep_.diagram, options);
+      cd = own.get();
+    }
     capture = std::make_unique<ScopeCapture>(*cd, data.get());
     RunOptions ro;
     ro.record = false;

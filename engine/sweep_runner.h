@@ -1,6 +1,8 @@
-// Carrying out the runs of a sweep: each run applies its overrides as --set does, compiles the
-// diagram (from files read and parsed once), simulates with the Scopes captured in memory, and
-// computes its metrics. Run() may be called from many threads at once.
+// Carrying out the runs of a sweep: each run applies its overrides as --set does, binds them to
+// its worker's compiled diagram (re-binding the blocks they change, engine/rebind.h; or
+// compiling from files read and parsed once), simulates with the Scopes captured in memory, and
+// computes its metrics. Run() may be called from many threads at once, each with its own
+// SweepWorker.
 #pragma once
 
 #include <csignal>
@@ -10,6 +12,7 @@
 #include <vector>
 
 #include "engine/diagram_file_cache.h"
+#include "engine/rebind.h"
 #include "engine/scope_data.h"
 #include "engine/sweep_file.h"
 #include "engine/sweep_table.h"
@@ -29,6 +32,11 @@ struct RunResult {
   std::unique_ptr<ScopeData> kept;             // the Scope data, when `keep` selects the run
 };
 
+// What one worker thread keeps from run to run: its compiled diagram.
+struct SweepWorker {
+  std::unique_ptr<RebindableDiagram> diagram;
+};
+
 class SweepRunner {
  public:
   explicit SweepRunner(const SweepFile& sweep);
@@ -38,15 +46,19 @@ class SweepRunner {
   // DiagramError.
   void Validate();
 
-  // Carries out run `run`. A run's own failure is its status; an interrupt (the flag set by a
-  // signal) throws InterruptedError.
-  RunResult Run(long run, const volatile std::sig_atomic_t* interrupt = nullptr) const;
+  // Carries out run `run` on `worker`'s diagram (re-bound to the run's values), or with no
+  // worker on a diagram compiled for this run alone; the results are the same byte for byte. A
+  // run's own failure is its status; an interrupt (the flag set by a signal) throws
+  // InterruptedError.
+  RunResult Run(long run, const volatile std::sig_atomic_t* interrupt = nullptr,
+                SweepWorker* worker = nullptr) const;
 
   const SweepFile& sweep() const { return sweep_; }
   const std::shared_ptr<DiagramFileCache>& cache() const { return cache_; }
 
  private:
   void ComputeMetrics(const RunPoint& point, const ScopeData& data, RunResult* r) const;
+  CompileOptions BaseOptions() const;
 
   const SweepFile& sweep_;
   std::shared_ptr<DiagramFileCache> cache_;

@@ -115,6 +115,17 @@ TEST(SweepCli, SummaryIsByteIdenticalForOneTwoAndEightJobs) {
   EXPECT_EQ(one, ReadAll(dir + "/out8/summary.csv"));
 }
 
+// --recompile compiles every run anew instead of re-binding the worker's diagram: the same
+// summary, byte for byte.
+TEST(SweepCli, RecompilingEveryRunGivesTheSameSummaryAsReBinding) {
+  std::string dir = LagDir();
+  ASSERT_EQ(RunCli("sweep sweep.yaml -q -o rebound --jobs 2", dir).exit_status, 0);
+  auto r = RunCli("sweep sweep.yaml -q -o compiled --jobs 1 --recompile", dir);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_EQ(ReadAll(dir + "/rebound/summary.csv"), ReadAll(dir + "/compiled/summary.csv"));
+  EXPECT_EQ(ReadAll(dir + "/rebound/messages.csv"), ReadAll(dir + "/compiled/messages.csv"));
+}
+
 TEST(SweepCli, KeptRunEqualsASingleRunWithTheSameSets) {
   std::string dir = LagDir();
   std::string text = kLagSweep;

@@ -49,7 +49,8 @@ struct SweepArgs {
   std::string output_dir = "out";
   int jobs = 0;  // 0: the number of cores
   bool resume = false, dry_run = false, quiet = false;
-  std::string shard;  // "I/N": every N-th run from I
+  bool recompile = false;  // compile every run anew instead of re-binding (a check)
+  std::string shard;       // "I/N": every N-th run from I
 };
 int Sweep(const SweepArgs& args);
 

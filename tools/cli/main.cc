@@ -118,6 +118,8 @@ int main(int argc, char** argv) {
   sweep->add_flag("--dry-run", sweep_args.dry_run, "print the run table; run nothing");
   sweep->add_option("--shard", sweep_args.shard, "I/N: only every N-th run from I (job arrays)");
   sweep->add_flag("-q,--quiet", sweep_args.quiet, "no progress bar, no summary line");
+  sweep->add_flag("--recompile", sweep_args.recompile,
+                  "compile every run anew instead of re-binding parameters (same results)");
 
   std::string run_dir;
   CLI::App* plot = app.add_subcommand(

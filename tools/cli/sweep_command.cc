@@ -121,6 +121,7 @@ int Sweep(const SweepArgs& args) {
     std::signal(SIGTERM, OnSweepSignal);
     ExecuteOptions options;
     options.jobs = jobs;
+    options.rebind = !args.recompile;
     options.interrupt = &g_sweep_interrupt;
     if (bar) options.tick = [&progress] { progress.Draw(); };
     const bool complete = ExecuteRuns(runner, todo, options, [&](RunResult r) {
