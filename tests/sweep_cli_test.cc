@@ -258,7 +258,7 @@ TEST(SweepCli, InterruptLeavesCompleteRowsAndResumeFinishesTheSameSummary) {
   std::string dir = TempDir();
   Write(dir, "osc.yaml", kOscillator);
   Write(dir, "s.yaml",
-        "wiresim_sweep: 1\ndiagram: osc.yaml\ngrid: {w: {from: 9, to: 11, count: 20}}\n"
+        "wiresim_sweep: 1\ndiagram: osc.yaml\ngrid: {w: {from: 9, to: 11, count: 40}}\n"
         "metrics: {peak: max_abs(scope.y)}\n");
   const std::string cmd = "'" + std::string(WIRESIM_BINARY) + "' sweep s.yaml -q --jobs 2 ";
   // Started in the background and interrupted a moment later.
@@ -279,7 +279,7 @@ TEST(SweepCli, InterruptLeavesCompleteRowsAndResumeFinishesTheSameSummary) {
   int n = 0;
   for (std::string line; std::getline(rows, line); ++n)
     EXPECT_NE(full.find(line + "\n"), std::string::npos) << line;
-  EXPECT_LT(n, 21);
+  EXPECT_LT(n, 41);
   auto r = RunCli("sweep s.yaml -q -o cut --resume --jobs 2", dir);
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_EQ(ReadAll(dir + "/cut/summary.csv"), full);
