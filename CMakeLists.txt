@@ -210,6 +210,12 @@ if(WIRESIM_BUILD_BENCH)
                           wiresim_bench_hand_loops benchmark::benchmark)
     target_compile_definitions(engine_overhead_bench PRIVATE
                                WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    # One run inside a sweep (re-binding) against the hand-written loop (bench/sweep_run_bench.cc).
+    add_executable(sweep_run_bench bench/sweep_run_bench.cc)
+    target_link_libraries(sweep_run_bench PRIVATE wiresim_blocks wiresim_engine
+                          wiresim_bench_hand_loops)
+    target_compile_definitions(sweep_run_bench PRIVATE
+                               WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endif()
 endif()
 

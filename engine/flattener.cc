@@ -9,6 +9,7 @@
 #include <cctype>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <set>
 
 #include "engine/block_registry.h"
@@ -88,6 +89,19 @@ bool MentionsAny(const YNode& node, const std::set<std::string>& names) {
   for (const YNode& item : node.items())
     if (MentionsAny(item, names)) return true;
   return false;
+}
+
+// A parameter's default, parsed once per process: yaml-cpp's parser costs more than the rest
+// of instantiating a small block, and a sweep's re-binding instantiates blocks once per run.
+YNode ParsedDefault(const ParamSpec& spec) {
+  static std::mutex mutex;
+  static std::map<std::pair<std::string, std::string>, YNode> parsed;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto key = std::make_pair(spec.name, spec.default_value);
+  auto it = parsed.find(key);
+  if (it == parsed.end())
+    it = parsed.emplace(key, ParseYaml(spec.default_value, "<default of " + spec.name + ">")).first;
+  return it->second;
 }
 
 std::string Trim(const std::string& s) {
@@ -344,15 +358,20 @@ class Flattener {
     const std::string& rel = RequireScalar(*file_node, "parameter 'file'");
     std::filesystem::path base = std::filesystem::path(file.path).parent_path();
     std::string child_path = (base / rel).lexically_normal().string();
-    std::error_code ec;
-    std::string canonical = std::filesystem::weakly_canonical(child_path, ec).string();
-    if (ec) canonical = child_path;
-    for (const std::string& open : include_stack_) {
-      if (open == canonical) {
-        std::string chain;
-        for (const std::string& s : include_stack_) chain += s + " -> ";
-        throw DiagramError(file_node->loc(), "subsystem file '" + rel + "' includes itself (" +
-                                                 chain + canonical + ")");
+    std::string canonical = child_path;
+    // A partial flatten walks files that the full compile before it has checked (and
+    // canonicalizing costs a readlink per path component, per run).
+    if (!partial()) {
+      std::error_code ec;
+      canonical = std::filesystem::weakly_canonical(child_path, ec).string();
+      if (ec) canonical = child_path;
+      for (const std::string& open : include_stack_) {
+        if (open == canonical) {
+          std::string chain;
+          for (const std::string& s : include_stack_) chain += s + " -> ";
+          throw DiagramError(file_node->loc(), "subsystem file '" + rel + "' includes itself (" +
+                                                   chain + canonical + ")");
+        }
       }
     }
     FileOverrides child;
@@ -420,7 +439,7 @@ class Flattener {
         throw DiagramError(entry.loc, "block '" + full_name + "' (" + entry.type +
                                           "): missing required parameter '" + spec.name + "'");
       if (spec.default_value.empty()) return;  // optional, no default: the block checks IsSet
-      default_node = ParseYaml(spec.default_value, "<default of " + spec.name + ">");
+      default_node = ParsedDefault(spec);
       node = &default_node;
     }
     const std::string what = "block '" + full_name + "': parameter '" + spec.name + "'";
@@ -647,9 +666,11 @@ FlatDiagram FlattenDiagram(const std::string& path, const CompileOptions& option
     Flattener::AddOverride(o.name, o.value, o.loc, &top);
   if (options.varying != nullptr) Flattener::MarkVarying(*options.varying, &top);
   Flattener flattener(&flat, options);
-  std::error_code ec;
-  std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
-  flattener.OpenRoot(ec ? path : canonical);
+  if (options.varying == nullptr) {
+    std::error_code ec;
+    std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
+    flattener.OpenRoot(ec ? path : canonical);
+  }
   flattener.Instantiate(path, "", std::move(top), SourceLoc{path, 0, 0}, 0, {});
   return flat;
 }
