@@ -176,31 +176,10 @@ BlockTypeInfo StateSpaceInfo() {
        .description =
            "A linear time-invariant system x' = Ax + Bu, y = Cx + Du with n states, m inputs and p "
            "outputs: A is n x n, B n x m, C p x n, D p x m (a scalar is a 1x1 matrix, a flat list "
-           "a "
-           "row, or a column where only that fits; D: 0 means zeros of the right shape). The input "
-           "is direct feedthrough when D has a nonzero entry. `initial` is x at the start (a "
-           "scalar "
-           "applies to every state).",
-       .params = {{.name = "A",
-                   .kind = ParamKind::kMatrix,
-                   .required = true,
-                   .description = "state matrix, n x n"},
-                  {.name = "B",
-                   .kind = ParamKind::kMatrix,
-                   .required = true,
-                   .description = "input matrix, n x m"},
-                  {.name = "C",
-                   .kind = ParamKind::kMatrix,
-                   .required = true,
-                   .description = "output matrix, p x n"},
-                  {.name = "D",
-                   .kind = ParamKind::kMatrix,
-                   .required = true,
-                   .description = "feedthrough matrix, p x m"},
-                  {.name = "initial",
-                   .kind = ParamKind::kNumeric,
-                   .default_value = "0",
-                   .description = "initial state x(0), n values or a scalar"}},
+           "a row, or a column where only that fits; D: 0 means zeros of the right shape). The "
+           "input is direct feedthrough when D has a nonzero entry. `initial` is x at the start "
+           "(a scalar applies to every state).",
+       .params = StateSpaceParams(),
        .inputs = {{.name = "in",
                    .width = "m (columns of B)",
                    .feedthrough = "when D != 0",
@@ -596,32 +575,23 @@ BlockTypeInfo IntegratorInfo() {
            "applied at major steps and time events. A reset input of width 1 resets every element. "
            "With state_port, an output `state` carries the state and has no feedthrough, so x0 may "
            "be computed from it without an algebraic loop (Simulink's bouncing ball).",
-       .params = {{.name = "initial",
-                   .kind = ParamKind::kNumeric,
-                   .default_value = "0",
-                   .description = "x at the start: a scalar or a vector"},
-                  {.name = "upper",
-                   .default_value = ".inf",
-                   .description = "upper limit of the state",
-                   .allow_non_finite = true},
-                  {.name = "lower",
-                   .default_value = "-.inf",
-                   .description = "lower limit of the state",
-                   .allow_non_finite = true},
-                  {.name = "reset",
-                   .kind = ParamKind::kText,
-                   .default_value = "none",
-                   .description = "none | rising | falling | either | level: what of the reset "
-                                  "input resets the state"},
-                  {.name = "external_initial",
-                   .kind = ParamKind::kBool,
-                   .default_value = "false",
-                   .description = "a reset sets the state to the x0 input instead of `initial`"},
-                  {.name = "state_port",
-                   .kind = ParamKind::kBool,
-                   .default_value = "false",
-                   .description = "an output `state`: the state, without feedthrough from x0"},
-                  ZeroCrossingParam()},
+       .params = kit::Params(
+           {{{.name = "initial",
+              .kind = ParamKind::kNumeric,
+              .default_value = "0",
+              .description = "x at the start: a scalar or a vector"}},
+            kit::LimitParams("of the state"),
+            {kit::ChoiceParam("reset", IntegratorReset::Names(),
+                              "what of the reset input resets the state"),
+             {.name = "external_initial",
+              .kind = ParamKind::kBool,
+              .default_value = "false",
+              .description = "a reset sets the state to the x0 input instead of `initial`"},
+             {.name = "state_port",
+              .kind = ParamKind::kBool,
+              .default_value = "false",
+              .description = "an output `state`: the state, without feedthrough from x0"},
+             kit::ZeroCrossingParam()}}),
        .inputs = {{.name = "in",
                    .width = "inherited",
                    .feedthrough = "no",
@@ -827,6 +797,27 @@ class OneDofPid : public Pid {
   explicit OneDofPid(const BlockParams& p) : Pid(p, /*two_dof=*/false) {}
 };
 
+// PID2DOF: with ref, y and the setpoint weights.
+class TwoDofPid : public Pid {
+ public:
+  explicit TwoDofPid(const BlockParams& p) : Pid(p, /*two_dof=*/true) {}
+};
+
+// The parameters of PID and PID2DOF: the gains, the setpoint weights (PID2DOF only), the limits.
+std::vector<ParamSpec> PidParams(bool two_dof) {
+  std::vector<ParamSpec> weights;
+  if (two_dof)
+    weights = {{.name = "b", .default_value = "1", .description = "setpoint weight of the P term"},
+               {.name = "c", .default_value = "1", .description = "setpoint weight of the D term"}};
+  return kit::Params({kit::PidGainParams(),
+                      {{.name = "initial",
+                        .default_value = "0",
+                        .description = "the integrator's initial output"}},
+                      kit::LimitParams("of the output"),
+                      weights,
+                      {kit::ZeroCrossingParam()}});
+}
+
 BlockTypeInfo PidInfo() {
   return kit::Describe<OneDofPid>(
       {.name = "PID",
@@ -837,27 +828,8 @@ BlockTypeInfo PidInfo() {
            "(Simulink's default). With a finite `upper` or `lower` the output is clamped to the "
            "limits, and while it is saturated and the error would drive it further in, the "
            "integrator stops (clamping anti-windup); with zero_crossing the saturation and the "
-           "stop "
-           "are modes changed at located crossings of the unclamped output and of I*e.",
-       .params = {{.name = "P", .default_value = "1", .description = "proportional gain"},
-                  {.name = "I", .default_value = "0", .description = "integral gain"},
-                  {.name = "D", .default_value = "0", .description = "derivative gain"},
-                  {.name = "N",
-                   .default_value = "100",
-                   .unit = "rad/s",
-                   .description = "derivative filter coefficient, > 0"},
-                  {.name = "initial",
-                   .default_value = "0",
-                   .description = "the integrator's initial output"},
-                  {.name = "upper",
-                   .default_value = ".inf",
-                   .description = "upper output limit",
-                   .allow_non_finite = true},
-                  {.name = "lower",
-                   .default_value = "-.inf",
-                   .description = "lower output limit",
-                   .allow_non_finite = true},
-                  ZeroCrossingParam()},
+           "stop are modes changed at located crossings of the unclamped output and of I*e.",
+       .params = PidParams(/*two_dof=*/false),
        .inputs = {{.name = "in",
                    .width = "1",
                    .feedthrough = "when P != 0 or D != 0",
@@ -868,22 +840,28 @@ BlockTypeInfo PidInfo() {
 }
 
 BlockTypeInfo Pid2DofInfo() {
-  BlockTypeInfo info = PidInfo();
-  info.name = "PID2DOF";
-  info.description =
-      "A two-degree-of-freedom PID controller: u = P (b ref - y) + I/s (ref - y) + D N s/(s + N) "
-      "(c ref - y), with PID's `initial`, limits and clamping anti-windup (the integrator stops "
-      "while the output is saturated and I (ref - y) would drive it further). The setpoint "
-      "weights shape the response to a reference step without changing the loop: c: 0 removes "
-      "the derivative kick, b < 1 the proportional one. With b = c = 1 it is PID on ref - y.";
-  info.params.insert(
-      info.params.end() - 1,
-      {{.name = "b", .default_value = "1", .description = "setpoint weight of the P term"},
-       {.name = "c", .default_value = "1", .description = "setpoint weight of the D term"}});
-  info.inputs = {{"ref", "1", "when P b != 0 or D c != 0", "the reference"},
-                 {"y", "1", "when P != 0 or D != 0", "the measurement"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<Pid>(p, true); };
-  return info;
+  return kit::Describe<TwoDofPid>(
+      {.name = "PID2DOF",
+       .family = "Continuous",
+       .description =
+           "A two-degree-of-freedom PID controller: u = P (b ref - y) + I/s (ref - y) + D N s/(s "
+           "+ N) (c ref - y), with PID's `initial`, limits and clamping anti-windup (the "
+           "integrator stops while the output is saturated and I (ref - y) would drive it "
+           "further). The setpoint weights shape the response to a reference step without "
+           "changing the loop: c: 0 removes the derivative kick, b < 1 the proportional one. "
+           "With b = c = 1 it is PID on ref - y.",
+       .params = PidParams(/*two_dof=*/true),
+       .inputs = {{.name = "ref",
+                   .width = "1",
+                   .feedthrough = "when P b != 0 or D c != 0",
+                   .description = "the reference"},
+                  {.name = "y",
+                   .width = "1",
+                   .feedthrough = "when P != 0 or D != 0",
+                   .description = "the measurement"}},
+       .outputs = {{.name = "out",
+                    .width = "1",
+                    .description = "the control, clamped to [lower, upper]"}}});
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -63,10 +63,7 @@ BlockTypeInfo ZeroOrderHoldInfo() {
            "the output is the input of that instant, in between the input of the last hit (0 "
            "before "
            "the first). Elementwise, inherited width.",
-       .params = {{.name = "sample_time",
-                   .required = true,
-                   .unit = "s",
-                   .description = "the sampling period, > 0"}},
+       .params = {kit::SampleTimeParam()},
        .inputs = {{.name = "in", .width = "inherited", .feedthrough = "yes", .description = "u"}},
        .outputs = {{.name = "out", .width = "as in", .description = "u sampled and held"}}});
 }
@@ -129,10 +126,7 @@ BlockTypeInfo UnitDelayInfo() {
            "feedthrough, so a UnitDelay breaks an algebraic loop. Elementwise; the width is that "
            "of "
            "`initial` when it is a vector, else inherited, and 1 when nothing else decides.",
-       .params = {{.name = "sample_time",
-                   .required = true,
-                   .unit = "s",
-                   .description = "the sampling period, > 0"},
+       .params = {kit::SampleTimeParam(),
                   {.name = "initial",
                    .kind = ParamKind::kNumeric,
                    .default_value = "0",

@@ -18,30 +18,7 @@
 namespace wiresim {
 namespace {
 
-// Reads `upper` and `lower` (infinite allowed), lower <= upper: the kit's one check.
-void ReadLimits(const BlockParams& p, double* lower, double* upper) {
-  const kit::Limits limits = kit::ReadLimits(p);
-  *lower = limits.lower;
-  *upper = limits.upper;
-}
-
-std::vector<ParamSpec> LimitParams() {
-  return {{.name = "upper",
-           .default_value = ".inf",
-           .description = "upper limit",
-           .allow_non_finite = true},
-          {.name = "lower",
-           .default_value = "-.inf",
-           .description = "lower limit",
-           .allow_non_finite = true}};
-}
-
-ParamSpec SampleTimeParam() {
-  return {.name = "sample_time",
-          .required = true,
-          .unit = "s",
-          .description = "the sampling period T, > 0"};
-}
+const std::vector<std::string> kMethods = {"forward_euler", "backward_euler", "trapezoidal"};
 
 // ---- DiscreteIntegrator ----
 //
@@ -57,19 +34,11 @@ class DiscreteIntegrator : public Block {
   enum class Method { kForwardEuler, kBackwardEuler, kTrapezoidal };
 
   explicit DiscreteIntegrator(const BlockParams& p) : gain_(p.Scalar("gain")) {
-    const std::string& m = p.Text("method");
-    if (m == "forward_euler") {
-      method_ = Method::kForwardEuler;
-    } else if (m == "backward_euler") {
-      method_ = Method::kBackwardEuler;
-    } else if (m == "trapezoidal") {
-      method_ = Method::kTrapezoidal;
-    } else {
-      throw ParamError("method", "unknown method '" + m +
-                                     "' (known: forward_euler, backward_euler, trapezoidal)");
-    }
+    method_ = static_cast<Method>(kit::Choice(p, "method", kMethods));
     if (!std::isfinite(gain_)) throw ParamError("gain", "must be finite");
-    ReadLimits(p, &lower_, &upper_);
+    const kit::Limits limits = kit::ReadLimits(p);
+    lower_ = limits.lower;
+    upper_ = limits.upper;
     const Value& v = p.Numeric("initial");
     if (v.is_matrix())
       throw ParamError("initial", "expected a scalar or a vector, got " + v.ShapeName());
@@ -154,32 +123,31 @@ class DiscreteIntegrator : public Block {
 };
 
 BlockTypeInfo DiscreteIntegratorInfo() {
-  BlockTypeInfo info;
-  info.name = "DiscreteIntegrator";
-  info.family = "Discrete";
-  info.description =
-      "Simulink's Discrete-Time Integrator at the hits k*T (T = sample_time), elementwise: "
-      "y(0) = initial at the first hit, then forward_euler y(n) = y(n-1) + K T u(n-1), "
-      "backward_euler y(n) = y(n-1) + K T u(n), trapezoidal y(n) = y(n-1) + K T (u(n) + "
-      "u(n-1))/2, held between hits. The limits clamp the state (and so the output) at every "
-      "hit. The input is direct feedthrough for backward_euler and trapezoidal only.";
-  info.params = {
-      {.name = "method",
-       .kind = ParamKind::kText,
-       .default_value = "forward_euler",
-       .description = "forward_euler | backward_euler | trapezoidal"},
-      {.name = "gain", .default_value = "1", .description = "K, the integrator's gain"},
-      {.name = "initial",
-       .kind = ParamKind::kNumeric,
-       .default_value = "0",
-       .description = "the output at the first hit"},
-  };
-  for (ParamSpec& s : LimitParams()) info.params.push_back(s);
-  info.params.push_back(SampleTimeParam());
-  info.inputs = {{"in", "inherited", "unless forward_euler", "u"}};
-  info.outputs = {{"out", "width of initial, or inherited", "", "y, held between hits"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<DiscreteIntegrator>(p); };
-  return info;
+  return kit::Describe<DiscreteIntegrator>(
+      {.name = "DiscreteIntegrator",
+       .family = "Discrete",
+       .description =
+           "Simulink's Discrete-Time Integrator at the hits k*T (T = sample_time), elementwise: "
+           "y(0) = initial at the first hit, then forward_euler y(n) = y(n-1) + K T u(n-1), "
+           "backward_euler y(n) = y(n-1) + K T u(n), trapezoidal y(n) = y(n-1) + K T (u(n) + "
+           "u(n-1))/2, held between hits. The limits clamp the state (and so the output) at "
+           "every hit. The input is direct feedthrough for backward_euler and trapezoidal only.",
+       .params = kit::Params(
+           {{kit::ChoiceParam("method", kMethods, "the integration method"),
+             {.name = "gain", .default_value = "1", .description = "K, the integrator's gain"},
+             {.name = "initial",
+              .kind = ParamKind::kNumeric,
+              .default_value = "0",
+              .description = "the output at the first hit"}},
+            kit::LimitParams("of the state"),
+            {kit::SampleTimeParam()}}),
+       .inputs = {{.name = "in",
+                   .width = "inherited",
+                   .feedthrough = "unless forward_euler",
+                   .description = "u"}},
+       .outputs = {{.name = "out",
+                    .width = "width of initial, or inherited",
+                    .description = "y, held between hits"}}});
 }
 
 // ---- DiscretePID ----
@@ -200,7 +168,9 @@ class DiscretePid : public Block {
         n_(p.Scalar("N")),
         initial_(p.Scalar("initial")) {
     if (!(n_ > 0)) throw ParamError("N", "the filter coefficient N must be positive");
-    ReadLimits(p, &lower_, &upper_);
+    const kit::Limits limits = kit::ReadLimits(p);
+    lower_ = limits.lower;
+    upper_ = limits.upper;
     const SampleTime st = SampleTime::Discrete(p.Scalar("sample_time"), 0, "sample_time");
     period_ = st.period_sec;
     DeclareSampleTime(st);
@@ -241,31 +211,26 @@ class DiscretePid : public Block {
 };
 
 BlockTypeInfo DiscretePidInfo() {
-  BlockTypeInfo info;
-  info.name = "DiscretePID";
-  info.family = "Discrete";
-  info.description =
-      "A PID controller at the hits k*T (T = sample_time), forward Euler for the integrator "
-      "and the derivative filter: d = N (e - f), u = P e + I xi + D d, then xi += T e, f += T "
-      "d; the output is held between hits. `initial` is the integral term I xi at the start "
-      "(as PID's `initial`). With limits the output is clamped and the integrator stops while "
-      "the output is saturated and I e would drive it further (clamping anti-windup, as PID).";
-  info.params = {
-      {.name = "P", .default_value = "1", .description = "proportional gain"},
-      {.name = "I", .default_value = "0", .description = "integral gain"},
-      {.name = "D", .default_value = "0", .description = "derivative gain"},
-      {.name = "N",
-       .default_value = "100",
-       .unit = "rad/s",
-       .description = "derivative filter coefficient, > 0"},
-      {.name = "initial", .default_value = "0", .description = "the integral term's initial value"},
-  };
-  for (ParamSpec& s : LimitParams()) info.params.push_back(s);
-  info.params.push_back(SampleTimeParam());
-  info.inputs = {{"in", "1", "yes", "e, the error"}};
-  info.outputs = {{"out", "1", "", "the control, held between hits"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<DiscretePid>(p); };
-  return info;
+  return kit::Describe<DiscretePid>(
+      {.name = "DiscretePID",
+       .family = "Discrete",
+       .description =
+           "A PID controller at the hits k*T (T = sample_time), forward Euler for the integrator "
+           "and the derivative filter: d = N (e - f), u = P e + I xi + D d, then xi += T e, f += "
+           "T d; the output is held between hits. `initial` is the integral term I xi at the "
+           "start (as PID's `initial`). With limits the output is clamped and the integrator "
+           "stops while the output is saturated and I e would drive it further (clamping "
+           "anti-windup, as PID).",
+       .params = kit::Params({kit::PidGainParams(),
+                              {{.name = "initial",
+                                .default_value = "0",
+                                .description = "the integral term's initial value"}},
+                              kit::LimitParams("of the output"),
+                              {kit::SampleTimeParam()}}),
+       .inputs =
+           {{.name = "in", .width = "1", .feedthrough = "yes", .description = "e, the error"}},
+       .outputs = {
+           {.name = "out", .width = "1", .description = "the control, held between hits"}}});
 }
 
 }  // namespace

@@ -70,13 +70,6 @@ class DiscreteLinearBlock : public Block {
   bool feedthrough_ = false;
 };
 
-ParamSpec SampleTimeParam() {
-  return {.name = "sample_time",
-          .required = true,
-          .unit = "s",
-          .description = "the sampling period, > 0"};
-}
-
 std::unique_ptr<Block> MakeDiscreteStateSpace(const BlockParams& p) {
   LinearRealization sys = ReadStateSpace(p);
   Eigen::VectorXd x0 = StateSpaceInitial(p, static_cast<int>(sys.A.rows()));
@@ -90,68 +83,53 @@ std::unique_ptr<Block> MakeDiscreteTransferFcn(const BlockParams& p) {
 }
 
 BlockTypeInfo DiscreteStateSpaceInfo() {
-  BlockTypeInfo info;
-  info.name = "DiscreteStateSpace";
-  info.family = "Discrete";
-  info.description =
-      "x(k+1) = A x(k) + B u(k), y(k) = C x(k) + D u(k) at the hits k*sample_time, the output "
-      "held between hits. Shapes as StateSpace: A n x n, B n x m, C p x n, D p x m (D: 0 means "
-      "zeros). The input is direct feedthrough when D has a nonzero entry. `initial` is x(0).";
-  info.params = {
-      {.name = "A",
-       .kind = ParamKind::kMatrix,
-       .required = true,
-       .description = "state matrix, n x n"},
-      {.name = "B",
-       .kind = ParamKind::kMatrix,
-       .required = true,
-       .description = "input matrix, n x m"},
-      {.name = "C",
-       .kind = ParamKind::kMatrix,
-       .required = true,
-       .description = "output matrix, p x n"},
-      {.name = "D",
-       .kind = ParamKind::kMatrix,
-       .required = true,
-       .description = "feedthrough matrix, p x m"},
-      {.name = "initial",
-       .kind = ParamKind::kNumeric,
-       .default_value = "0",
-       .description = "x(0): n values, or a scalar for all"},
-      SampleTimeParam(),
-  };
-  info.inputs = {{"in", "m (columns of B)", "when D != 0", "u"}};
-  info.outputs = {{"out", "p (rows of C)", "", "y, held between hits"}};
-  info.factory = MakeDiscreteStateSpace;
-  return info;
+  return kit::Describe(
+      {.name = "DiscreteStateSpace",
+       .family = "Discrete",
+       .description =
+           "x(k+1) = A x(k) + B u(k), y(k) = C x(k) + D u(k) at the hits k*sample_time, the "
+           "output held between hits. Shapes as StateSpace: A n x n, B n x m, C p x n, D p x m "
+           "(D: 0 means zeros). The input is direct feedthrough when D has a nonzero entry. "
+           "`initial` is x(0).",
+       .params = kit::Params({StateSpaceParams(), {kit::SampleTimeParam()}}),
+       .inputs = {{.name = "in",
+                   .width = "m (columns of B)",
+                   .feedthrough = "when D != 0",
+                   .description = "u"}},
+       .outputs = {{.name = "out",
+                    .width = "p (rows of C)",
+                    .description = "y, held between hits"}}},
+      MakeDiscreteStateSpace);
 }
 
 BlockTypeInfo DiscreteTransferFcnInfo() {
-  BlockTypeInfo info;
-  info.name = "DiscreteTransferFcn";
-  info.family = "Discrete";
-  info.description =
-      "A single-input single-output transfer function num(z)/den(z), coefficients in "
-      "descending powers of z, at the hits k*sample_time, the output held between hits. It "
-      "must be proper (deg num <= deg den); the state starts at zero; the input is direct "
-      "feedthrough only when deg num = deg den. Realised like TransferFcn (controllable "
-      "canonical form, balanced).";
-  info.params = {
-      {.name = "num",
-       .kind = ParamKind::kVector,
-       .required = true,
-       .description = "numerator coefficients, descending powers of z"},
-      {.name = "den",
-       .kind = ParamKind::kVector,
-       .required = true,
+  return kit::Describe(
+      {.name = "DiscreteTransferFcn",
+       .family = "Discrete",
        .description =
-           "denominator coefficients, descending powers of z; the first must not be zero"},
-      SampleTimeParam(),
-  };
-  info.inputs = {{"in", "1", "when deg num = deg den", "u"}};
-  info.outputs = {{"out", "1", "", "y, with Y(z) = num(z)/den(z) U(z)"}};
-  info.factory = MakeDiscreteTransferFcn;
-  return info;
+           "A single-input single-output transfer function num(z)/den(z), coefficients in "
+           "descending powers of z, at the hits k*sample_time, the output held between hits. It "
+           "must be proper (deg num <= deg den); the state starts at zero; the input is direct "
+           "feedthrough only when deg num = deg den. Realised like TransferFcn (controllable "
+           "canonical form, balanced).",
+       .params = {{.name = "num",
+                   .kind = ParamKind::kVector,
+                   .required = true,
+                   .description = "numerator coefficients, descending powers of z"},
+                  {.name = "den",
+                   .kind = ParamKind::kVector,
+                   .required = true,
+                   .description = "denominator coefficients, descending powers of z; the first "
+                                  "must not be zero"},
+                  kit::SampleTimeParam()},
+       .inputs = {{.name = "in",
+                   .width = "1",
+                   .feedthrough = "when deg num = deg den",
+                   .description = "u"}},
+       .outputs = {{.name = "out",
+                    .width = "1",
+                    .description = "y, with Y(z) = num(z)/den(z) U(z)"}}},
+      MakeDiscreteTransferFcn);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "blocks/csv_table.h"
+#include "blocks/kit.h"
 #include "engine/block.h"
 #include "engine/block_registry.h"
 #include "engine/params.h"
@@ -121,42 +122,35 @@ class FromFile : public Block {
 };
 
 BlockTypeInfo FromFileInfo() {
-  BlockTypeInfo info;
-  info.name = "FromFile";
-  info.family = "Sources";
-  info.description =
-      "A time series from a CSV file with a header row (a Scope's CSV is one), relative to the "
-      "diagram: `columns` lists the header names to output (default: every column but the "
-      "time). Times must not decrease; two rows may share a time (a jump: the second holds "
-      "from that instant). Between rows: linear interpolation, or zoh (the last row's values); "
-      "before the first and after the last row: hold the first/last values, or zero. Every file "
-      "time inside the run is a time event. A bad cell or a time going back is an error located "
-      "in the CSV (line and field).";
-  info.params = {
-      {"file", ParamKind::kText, "", true, "", "the CSV file, relative to the diagram"},
-      {"columns", ParamKind::kNamesOrCount, "[]", false, "",
-       "header names of the columns to output (default: all but the time column)"},
-      {"time_column", ParamKind::kText, "time", false, "", "header name of the time column"},
-      {"interpolation",
-       ParamKind::kText,
-       "linear",
-       false,
-       "",
-       "linear | zoh",
-       false,
-       {"linear", "zoh"}},
-      {"extrapolation",
-       ParamKind::kText,
-       "hold",
-       false,
-       "",
-       "hold | zero",
-       false,
-       {"hold", "zero"}},
-  };
-  info.outputs = {{"out", "number of columns", "", "the columns at t"}};
-  info.factory = [](const BlockParams& p) { return std::make_unique<FromFile>(p); };
-  return info;
+  return kit::Describe<FromFile>(
+      {.name = "FromFile",
+       .family = "Sources",
+       .description =
+           "A time series from a CSV file with a header row (a Scope's CSV is one), relative to "
+           "the diagram: `columns` lists the header names to output (default: every column but "
+           "the time). Times must not decrease; two rows may share a time (a jump: the second "
+           "holds from that instant). Between rows: linear interpolation, or zoh (the last row's "
+           "values); before the first and after the last row: hold the first/last values, or "
+           "zero. Every file time inside the run is a time event. A bad cell or a time going "
+           "back is an error located in the CSV (line and field).",
+       .params = {{.name = "file",
+                   .kind = ParamKind::kText,
+                   .required = true,
+                   .description = "the CSV file, relative to the diagram"},
+                  {.name = "columns",
+                   .kind = ParamKind::kNamesOrCount,
+                   .default_value = "[]",
+                   .description =
+                       "header names of the columns to output (default: all but the time column)"},
+                  {.name = "time_column",
+                   .kind = ParamKind::kText,
+                   .default_value = "time",
+                   .description = "header name of the time column"},
+                  kit::ChoiceParam("interpolation", {"linear", "zoh"}, "between rows"),
+                  kit::ChoiceParam("extrapolation", {"hold", "zero"},
+                                   "before the first and after the last row")},
+       .outputs = {
+           {.name = "out", .width = "number of columns", .description = "the columns at t"}}});
 }
 
 }  // namespace

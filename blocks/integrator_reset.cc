@@ -10,12 +10,15 @@ namespace {
 int SignOf(double r) { return r > 0 ? 1 : (r < 0 ? -1 : 0); }
 }  // namespace
 
+const std::vector<std::string>& IntegratorReset::Names() {
+  static const std::vector<std::string> names = {"none", "rising", "falling", "either", "level"};
+  return names;
+}
+
 IntegratorReset::Kind IntegratorReset::Parse(const std::string& text) {
-  if (text == "none") return Kind::kNone;
-  if (text == "rising") return Kind::kRising;
-  if (text == "falling") return Kind::kFalling;
-  if (text == "either") return Kind::kEither;
-  if (text == "level") return Kind::kLevel;
+  const std::vector<std::string>& names = Names();
+  for (size_t i = 0; i < names.size(); ++i)
+    if (names[i] == text) return static_cast<Kind>(i);
   throw ParamError("reset",
                    "unknown reset '" + text + "' (known: none, rising, falling, either, level)");
 }

@@ -18,6 +18,8 @@ class IntegratorReset {
  public:
   enum class Kind { kNone, kRising, kFalling, kEither, kLevel };
 
+  // The texts of `reset`, in the order of Kind: "none", "rising", "falling", "either", "level".
+  static const std::vector<std::string>& Names();
   // Reads the text of `reset`; throws ParamError for an unknown kind.
   static Kind Parse(const std::string& text);
 

@@ -28,6 +28,46 @@ void CheckInfo(const BlockTypeInfo& info) {
   }
 }
 
+BlockTypeInfo Describe(BlockTypeInfo info, BlockFactory factory) {
+  info.factory = std::move(factory);
+  CheckInfo(info);
+  return info;
+}
+
+std::vector<ParamSpec> Params(std::initializer_list<std::vector<ParamSpec>> parts) {
+  std::vector<ParamSpec> all;
+  for (const std::vector<ParamSpec>& part : parts) all.insert(all.end(), part.begin(), part.end());
+  return all;
+}
+
+std::vector<ParamSpec> LimitParams(const std::string& of) {
+  return {{.name = "upper",
+           .default_value = ".inf",
+           .description = "upper limit " + of,
+           .allow_non_finite = true},
+          {.name = "lower",
+           .default_value = "-.inf",
+           .description = "lower limit " + of,
+           .allow_non_finite = true}};
+}
+
+std::vector<ParamSpec> PidGainParams() {
+  return {{.name = "P", .default_value = "1", .description = "proportional gain"},
+          {.name = "I", .default_value = "0", .description = "integral gain"},
+          {.name = "D", .default_value = "0", .description = "derivative gain"},
+          {.name = "N",
+           .default_value = "100",
+           .unit = "rad/s",
+           .description = "derivative filter coefficient, > 0"}};
+}
+
+ParamSpec SampleTimeParam() {
+  return {.name = "sample_time",
+          .required = true,
+          .unit = "s",
+          .description = "the sampling period, > 0"};
+}
+
 ParamSpec ChoiceParam(const std::string& name, std::vector<std::string> options,
                       const std::string& description) {
   std::string list;

@@ -63,6 +63,7 @@
 #pragma once
 
 #include <cmath>
+#include <functional>
 #include <initializer_list>
 #include <memory>
 #include <span>
@@ -84,15 +85,22 @@ namespace wiresim::kit {
 // parses as YAML) and throws std::logic_error naming the type otherwise.
 void CheckInfo(const BlockTypeInfo& info);
 
-// `info` with its factory: a new B(params). The one registration style of blocks/.
+using BlockFactory = std::function<std::unique_ptr<Block>(const BlockParams&)>;
+
+// `info` with its factory, checked (CheckInfo). The one registration style of blocks/: with a
+// class, Describe<B>(info) makes a new B(params); a type that builds its block from a function
+// (several types of one class, a realisation computed first) passes the function.
+BlockTypeInfo Describe(BlockTypeInfo info, BlockFactory factory);
 template <class B>
 BlockTypeInfo Describe(BlockTypeInfo info) {
-  info.factory = [](const BlockParams& p) -> std::unique_ptr<Block> {
+  return Describe(std::move(info), [](const BlockParams& p) -> std::unique_ptr<Block> {
     return std::make_unique<B>(p);
-  };
-  CheckInfo(info);
-  return info;
+  });
 }
+
+// The parameter lists of `parts`, one after the other (a block's own parameters around shared
+// ones such as LimitParams).
+std::vector<ParamSpec> Params(std::initializer_list<std::vector<ParamSpec>> parts);
 
 // The `zero_crossing` parameter every ZC block takes (default true).
 inline ParamSpec ZeroCrossingParam() { return wiresim::ZeroCrossingParam(); }
@@ -103,6 +111,16 @@ inline ParamSpec ZeroCrossingParam() { return wiresim::ZeroCrossingParam(); }
 // Read it with Choice().
 ParamSpec ChoiceParam(const std::string& name, std::vector<std::string> options,
                       const std::string& description);
+
+// `upper` (.inf) and `lower` (-.inf), read with ReadLimits: "upper limit " + `of`, e.g. "of the
+// state" (Integrator, DiscreteIntegrator) or "of the output" (PID, DiscretePID).
+std::vector<ParamSpec> LimitParams(const std::string& of);
+
+// The gains P, I, D and the derivative filter's N of PID, PID2DOF and DiscretePID.
+std::vector<ParamSpec> PidGainParams();
+
+// The required `sample_time` of a discrete block: its period, in seconds.
+ParamSpec SampleTimeParam();
 
 // "block 'name' (Type)": the one way an error names a block.
 std::string BlockLabel(const std::string& name, const std::string& type);

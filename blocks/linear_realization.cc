@@ -122,6 +122,21 @@ LinearRealization RealizeTransferFunction(Eigen::VectorXd num, const Eigen::Vect
   return sys;
 }
 
+std::vector<ParamSpec> StateSpaceParams() {
+  auto matrix = [](const char* name, const char* description) {
+    return ParamSpec{
+        .name = name, .kind = ParamKind::kMatrix, .required = true, .description = description};
+  };
+  return {matrix("A", "state matrix, n x n"),
+          matrix("B", "input matrix, n x m"),
+          matrix("C", "output matrix, p x n"),
+          matrix("D", "feedthrough matrix, p x m (0: zeros)"),
+          {.name = "initial",
+           .kind = ParamKind::kNumeric,
+           .default_value = "0",
+           .description = "the initial state: n values, or a scalar for every state"}};
+}
+
 LinearRealization ReadStateSpace(const BlockParams& p) {
   LinearRealization sys;
   const Value& a = p.Numeric("A");

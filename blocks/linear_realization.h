@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Dense>
 
@@ -22,6 +23,10 @@ struct LinearRealization {
 LinearRealization RealizeTransferFunction(Eigen::VectorXd num, const Eigen::VectorXd& den,
                                           const std::string& num_param,
                                           const std::string& den_param);
+
+// The parameters A, B, C, D (required matrices) and `initial` (default 0) of StateSpace and
+// DiscreteStateSpace, read with ReadStateSpace and StateSpaceInitial.
+std::vector<ParamSpec> StateSpaceParams();
 
 // Reads the parameters A, B, C, D (n x n, n x m, p x n, p x m; D: 0 means zeros).
 LinearRealization ReadStateSpace(const BlockParams& p);

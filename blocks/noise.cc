@@ -26,18 +26,6 @@
 namespace wiresim {
 namespace {
 
-double FiniteParam(const BlockParams& params, const std::string& name) {
-  const double x = params.Scalar(name);
-  if (!std::isfinite(x)) throw ParamError(name, "must be finite, got " + FormatDouble(x));
-  return x;
-}
-
-double NonNegativeParam(const BlockParams& params, const std::string& name) {
-  const double x = FiniteParam(params, name);
-  if (x < 0) throw ParamError(name, "must not be negative, got " + FormatDouble(x));
-  return x;
-}
-
 //   HeldDraws --> out   (width `width`)
 //
 // At each sample hit every element takes Draw(generator); CalcOutputs copies the held values.
@@ -104,15 +92,13 @@ std::vector<ParamSpec> WithDrawParams(std::vector<ParamSpec> own) {
 
 BlockTypeInfo RandomSourceInfo(std::string name, std::string description,
                                std::vector<ParamSpec> own_params, std::string output,
-                               std::function<std::unique_ptr<Block>(const BlockParams&)> make) {
-  BlockTypeInfo info;
-  info.name = std::move(name);
-  info.family = "Sources";
-  info.description = std::move(description);
-  info.params = WithDrawParams(std::move(own_params));
-  info.outputs = {{"out", "width", "", std::move(output)}};
-  info.factory = std::move(make);
-  return info;
+                               kit::BlockFactory make) {
+  return kit::Describe({.name = std::move(name),
+                        .family = "Sources",
+                        .description = std::move(description),
+                        .params = WithDrawParams(std::move(own_params)),
+                        .outputs = {{.name = "out", .width = "width", .description = output}}},
+                       std::move(make));
 }
 
 BlockTypeInfo UniformNoiseInfo() {
@@ -129,7 +115,7 @@ BlockTypeInfo UniformNoiseInfo() {
         .default_value = "1",
         .description = "upper end of the range (excluded)"}},
       "the held draws", [](const BlockParams& p) -> std::unique_ptr<Block> {
-        const double lo = FiniteParam(p, "minimum"), hi = FiniteParam(p, "maximum");
+        const double lo = kit::Finite(p, "minimum"), hi = kit::Finite(p, "maximum");
         if (lo > hi)
           throw ParamError("maximum", "must be at least minimum (" + FormatDouble(lo) + "), got " +
                                           FormatDouble(hi));
@@ -151,8 +137,8 @@ BlockTypeInfo GaussianNoiseInfo() {
       {{.name = "mean", .default_value = "0", .description = "mean of the draws"},
        {.name = "variance", .default_value = "1", .description = "variance of the draws, >= 0"}},
       "the held draws", [](const BlockParams& p) -> std::unique_ptr<Block> {
-        const double mean = FiniteParam(p, "mean");
-        const double sigma = std::sqrt(NonNegativeParam(p, "variance"));
+        const double mean = kit::Finite(p, "mean");
+        const double sigma = std::sqrt(kit::NonNegative(p, "variance"));
         return std::make_unique<HeldDraws>(
             p, [mean, sigma](std::mt19937_64& g) { return mean + sigma * NormalDraw(g); });
       });
@@ -169,7 +155,7 @@ BlockTypeInfo BandLimitedWhiteNoiseInfo() {
         .default_value = "0.1",
         .description = "height of the power spectral density, >= 0"}},
       "the held draws", [](const BlockParams& p) -> std::unique_ptr<Block> {
-        const double power = NonNegativeParam(p, "noise_power");
+        const double power = kit::NonNegative(p, "noise_power");
         const SampleTime st = SampleTime::Discrete(p.Scalar("sample_time"), 0, "sample_time");
         const double scale = std::sqrt(power / st.period_sec);
         return std::make_unique<HeldDraws>(

@@ -10,6 +10,7 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "blocks/kit.h"
 #include "engine/block.h"
@@ -22,17 +23,8 @@ namespace {
 
 constexpr double kTwoPi = 2 * std::numbers::pi;
 
-double FiniteParam(const BlockParams& params, const std::string& name) {
-  const double x = params.Scalar(name);
-  if (!std::isfinite(x)) throw ParamError(name, "must be finite, got " + FormatDouble(x));
-  return x;
-}
-
-double PositiveParam(const BlockParams& params, const std::string& name) {
-  const double x = FiniteParam(params, name);
-  if (!(x > 0)) throw ParamError(name, "must be positive, got " + FormatDouble(x));
-  return x;
-}
+// SignalGenerator's `waveform`, in the order of its Waveform.
+const std::vector<std::string> kWaveforms = {"sine", "square", "sawtooth"};
 
 // A source whose output is a function of t and of how many edges have passed. Subclasses say
 // where edge n is; the base keeps the count, follows it at major steps and asks for the next
@@ -85,10 +77,10 @@ class EdgeCountingSource : public Block {
 class PulseGenerator : public EdgeCountingSource {
  public:
   explicit PulseGenerator(const BlockParams& p)
-      : amplitude_(FiniteParam(p, "amplitude")),
-        period_(PositiveParam(p, "period")),
-        duty_(FiniteParam(p, "duty")),
-        delay_(FiniteParam(p, "delay")) {
+      : amplitude_(kit::Finite(p, "amplitude")),
+        period_(kit::Positive(p, "period")),
+        duty_(kit::Finite(p, "duty")),
+        delay_(kit::Finite(p, "delay")) {
     if (duty_ < 0 || duty_ > 1)
       throw ParamError("duty", "must be a fraction of the period in [0, 1], got " + Fmt(duty_));
     if (delay_ < 0) throw ParamError("delay", "must not be negative, got " + Fmt(delay_));
@@ -146,22 +138,13 @@ class SignalGenerator : public EdgeCountingSource {
   enum class Waveform { kSine, kSquare, kSawtooth };
 
   explicit SignalGenerator(const BlockParams& p)
-      : amplitude_(FiniteParam(p, "amplitude")), frequency_(FiniteParam(p, "frequency")) {
-    const std::string& w = p.Text("waveform");
-    if (w == "sine") {
-      waveform_ = Waveform::kSine;
-    } else if (w == "square") {
-      waveform_ = Waveform::kSquare;
-    } else if (w == "sawtooth") {
-      waveform_ = Waveform::kSawtooth;
-    } else {
-      throw ParamError("waveform", "unknown waveform '" + w + "' (known: sine, square, sawtooth)");
-    }
+      : amplitude_(kit::Finite(p, "amplitude")), frequency_(kit::Finite(p, "frequency")) {
+    waveform_ = static_cast<Waveform>(kit::Choice(p, "waveform", kWaveforms));
     if (waveform_ == Waveform::kSine) {
       if (frequency_ != 0 && amplitude_ != 0) DeclareMaxStep(kTwoPi / std::abs(frequency_) / 4);
       return;
     }
-    frequency_ = PositiveParam(p, "frequency");
+    frequency_ = kit::Positive(p, "frequency");
     // Edges: every half period for the square wave, every period for the sawtooth.
     edge_spacing_ = (waveform_ == Waveform::kSquare ? std::numbers::pi : kTwoPi) / frequency_;
   }
@@ -210,10 +193,7 @@ BlockTypeInfo SignalGeneratorInfo() {
            "sin(frequency t) (t = 0 included), -amplitude from each falling one. sawtooth: "
            "amplitude (2 frac(frequency t / 2 pi) - 1). Every discontinuity is a time event; the "
            "sine bounds the variable-step solvers' step to a quarter period, as Sine does.",
-       .params = {{.name = "waveform",
-                   .kind = ParamKind::kText,
-                   .default_value = "sine",
-                   .description = "sine | square | sawtooth"},
+       .params = {kit::ChoiceParam("waveform", kWaveforms, "the wave"),
                   {.name = "amplitude", .default_value = "1", .description = "peak value"},
                   {.name = "frequency",
                    .default_value = "1",
@@ -232,9 +212,9 @@ BlockTypeInfo SignalGeneratorInfo() {
 class Chirp : public Block {
  public:
   explicit Chirp(const BlockParams& p)
-      : f0_(FiniteParam(p, "initial_frequency")),
-        target_time_(PositiveParam(p, "target_time")),
-        f1_(FiniteParam(p, "target_frequency")) {
+      : f0_(kit::Finite(p, "initial_frequency")),
+        target_time_(kit::Positive(p, "target_time")),
+        f1_(kit::Finite(p, "target_frequency")) {
     DeclareOutput("out", 1);
     DeclareSampleTime(SampleTime::Continuous());
     const double f_max = std::max({std::abs(f0_), std::abs(2 * f1_ - f0_), std::abs(f1_)});

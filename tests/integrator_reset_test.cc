@@ -110,7 +110,7 @@ TEST(IntegratorResetTest, PortsAndBadOptions) {
   EXPECT_NE(testing::CompileError("wiresim: 1\nblocks:\n  c: {type: Constant, value: 1}\n"
                                   "  x: {type: Integrator, reset: sometimes}\n"
                                   "  t: {type: Terminator}\nconnections:\n  - c -> x\n  - x -> t\n")
-                .find("rising, falling, either, level"),
+                .find("'sometimes' is not one of 'none', 'rising', 'falling', 'either', 'level'"),
             std::string::npos);
   // Without a connection to `reset`, a resettable integrator does not compile: its input is
   // named in the message.

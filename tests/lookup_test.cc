@@ -11,16 +11,8 @@
 namespace wiresim {
 namespace {
 
-using testing::BlockHarness;
-using testing::Diagram;
-using testing::RunResult;
-using testing::RunYaml;
-using testing::Scope;
+using namespace testing;  // the block-test helpers: harness, runs, switching references
 using V = std::vector<double>;
-
-bool Contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 // Breakpoints [0, 1, 3], table [0, 2, 3]: slope 2 on [0, 1], 1/2 on [1, 3].
 const char* kTable1D = "breakpoints: [0, 1, 3], table: [0, 2, 3]";

@@ -29,9 +29,7 @@ std::string Diagram(const std::string& blocks, const std::string& connections,
 
 using testing::Scope;
 
-bool Contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+using testing::Contains;
 
 // ---- Gain ----
 

@@ -16,19 +16,8 @@
 namespace wiresim {
 namespace {
 
-using testing::BlockHarness;
-using testing::Diagram;
-using testing::kPi;
-using testing::PiecewiseIntegral;
-using testing::RunResult;
-using testing::RunYaml;
-using testing::Scope;
-using testing::SineCrossings;
+using namespace testing;  // the block-test helpers: harness, runs, switching references
 using V = std::vector<double>;
-
-bool Contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 // ---- DeadZone ----
 

@@ -165,7 +165,7 @@ TEST(PeriodicSourcesTest, SignalGeneratorRejectsBadParameters) {
   const std::string head = "wiresim: 1\nblocks:\n  p: ";
   const std::string tail = "\n  t: {type: Terminator}\nconnections:\n  - p -> t\n";
   EXPECT_NE(testing::CompileError(head + "{type: SignalGenerator, waveform: triangle}" + tail)
-                .find("sine, square, sawtooth"),
+                .find("'triangle' is not one of 'sine', 'square', 'sawtooth'"),
             std::string::npos);
   EXPECT_NE(
       testing::CompileError(head + "{type: SignalGenerator, waveform: square, frequency: 0}" + tail)

@@ -13,19 +13,8 @@
 namespace wiresim {
 namespace {
 
-using testing::BlockHarness;
-using testing::Diagram;
-using testing::kPi;
-using testing::PiecewiseIntegral;
-using testing::RunResult;
-using testing::RunYaml;
-using testing::Scope;
-using testing::SineCrossings;
+using namespace testing;  // the block-test helpers: harness, runs, switching references
 using V = std::vector<double>;
-
-bool Contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
 
 // ---- Switch ----
 
@@ -72,21 +61,20 @@ TEST(SwitchTest, ModeFrozenBetweenMajorStepsAndSetAtTheCrossing) {
   EXPECT_EQ(h.OutputScalar(), 1);
 }
 
+// A Switch between the constants a (in1) and b (in3) under the control sin t (in2), and the
+// integral of its output: the scope records y (the switch) and F (its integral).
+std::string SwitchedSineIntegral(double a, double b, const std::string& switch_params) {
+  return Diagram("  sine: {type: Sine}\n  a: {type: Constant, value: " + std::to_string(a) +
+                     "}\n  b: {type: Constant, value: " + std::to_string(b) +
+                     "}\n  sw: {type: Switch, " + switch_params +
+                     "}\n  int: {type: Integrator}\n  scope: {type: Scope, inputs: [y, F]}\n",
+                 "  - a -> sw.in1\n  - sine -> sw.in2\n  - b -> sw.in3\n  - sw -> int, "
+                 "scope.y\n  - int -> scope.F\n");
+}
+
 TEST(SwitchTest, SwitchingInstantsOfASine) {
   // out = 2 while sin t >= 0.3, else -1; its integral is exact but for the located switches.
-  RunResult r = RunYaml(Diagram(R"(  sine: {type: Sine}
-  a: {type: Constant, value: 2}
-  b: {type: Constant, value: -1}
-  sw: {type: Switch, threshold: 0.3}
-  int: {type: Integrator}
-  scope: {type: Scope, inputs: [y, F]}
-)",
-                                R"(  - a -> sw.in1
-  - sine -> sw.in2
-  - b -> sw.in3
-  - sw -> int, scope.y
-  - int -> scope.F
-)"));
+  RunResult r = RunYaml(SwitchedSineIntegral(2, -1, "threshold: 0.3"));
   ASSERT_EQ(r.exit_status, 0) << r.error;
   std::vector<double> switches = SineCrossings(0.3, 10);
   auto level = [](double m) { return std::sin(m) >= 0.3 ? 2.0 : -1.0; };
@@ -101,19 +89,7 @@ TEST(SwitchTest, AControlStartingOnTheThresholdTakesTheSideItLeavesTowards) {
   // only: the start counts as a crossing in the direction sin t leaves, so the first step
   // already passes in1 and the integral is the triangle wave, the integral of sgn(sin t),
   // exactly but for the located switches (1e-9 s each, of height 2).
-  RunResult r = RunYaml(Diagram(R"(  sine: {type: Sine}
-  a: {type: Constant, value: 1}
-  b: {type: Constant, value: -1}
-  sw: {type: Switch, criteria: "u2 > threshold"}
-  int: {type: Integrator}
-  scope: {type: Scope, inputs: [y, F]}
-)",
-                                R"(  - a -> sw.in1
-  - sine -> sw.in2
-  - b -> sw.in3
-  - sw -> int, scope.y
-  - int -> scope.F
-)"));
+  RunResult r = RunYaml(SwitchedSineIntegral(1, -1, "criteria: \"u2 > threshold\""));
   ASSERT_EQ(r.exit_status, 0) << r.error;
   const auto& s = Scope(r);
   EXPECT_EQ(s.rows.at(0)[1], -1);  // the threshold's value, at the start instant only

@@ -8,6 +8,11 @@
 
 namespace wiresim::testing {
 
+// Does `text` contain `part`? (error messages in EXPECT_TRUE, with the text streamed after).
+inline bool Contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
 // One Scope's CSV, read back.
 struct ScopeData {
   std::vector<std::string> columns;       // "time", then the inputs
