@@ -168,7 +168,12 @@ BlockTypeInfo StopInfo() {
            "Ends the run at the instant its input (any element of it) first becomes positive; "
            "the solver locates that instant (ZC). With `fail: true` that ending is a failure: "
            "the exit status is 1. Example: `abs(theta) - pi/2` stops the run when the robot "
-           "falls.",
+           "falls. An input that is exactly 0 at the start and rises becomes positive at the "
+           "start itself (blocks.md's rule: the start counts as a crossing in the direction the "
+           "input leaves the threshold), so the run ends at the start; to stop at a later "
+           "instant, give the input a start below 0 (a threshold above its initial value). With "
+           "zero_crossing: false there is no located instant: the first major step at which the "
+           "input is positive ends the run.",
        .params = {{.name = "fail",
                    .kind = ParamKind::kBool,
                    .default_value = "false",

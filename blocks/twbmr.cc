@@ -23,6 +23,7 @@
 #include "blocks/kit.h"
 #include "engine/block.h"
 #include "engine/block_registry.h"
+#include "engine/diagnostics.h"
 #include "engine/params.h"
 #include "engine/value.h"
 
@@ -202,7 +203,8 @@ WIRESIM_REGISTER_BLOCK(TwbmrInfo);
 class SlidingMode : public Block {
  public:
   explicit SlidingMode(const BlockParams& p)
-      : gain_(p.Scalar("gain")),
+      : label_(kit::BlockLabel(p.block_name(), "SlidingMode")),
+        gain_(p.Scalar("gain")),
         boundary_(p.Scalar("boundary")),
         zero_crossing_(p.Bool("zero_crossing") && boundary_ == 0) {
     if (!std::isfinite(gain_)) throw ParamError("gain", "must be finite");
@@ -222,15 +224,27 @@ class SlidingMode : public Block {
     DeclareZeroCrossings(1);
   }
 
-  void Start(Context& /*ctx*/) override { sgn_.Reset(); }
+  void Start(Context& /*ctx*/) override {
+    sgn_.Reset();
+    changed_at_ = std::nan("");
+  }
 
   // Right after a located crossing, s may sit at exactly zero: it keeps the crossing's direction.
-  bool UpdateModes(Context& ctx) override { return sgn_.Follow(ctx.input(0), ctx.time()); }
+  bool UpdateModes(Context& ctx) override {
+    if (!zero_crossing_) return false;
+    const int before = sgn_[0];
+    const bool changed = sgn_.Follow(ctx.input(0), ctx.time());
+    if (changed) CheckConsistent(ctx, before);
+    return changed;
+  }
 
   void CalcZeroCrossings(Context& ctx, std::span<double> g) override { g[0] = ctx.input_scalar(0); }
 
   void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+    if (!zero_crossing_) return;
+    const int before = sgn_[0];
     sgn_.Cross(ctx.input(0), directions, ctx.time());
+    if (sgn_[0] != before) CheckConsistent(ctx, before);
   }
 
   void CalcOutputs(Context& ctx) override {
@@ -247,9 +261,37 @@ class SlidingMode : public Block {
   }
 
  private:
+  // sgn(s) just changed from `before`, at ctx.time(). When s depends on u at the same instant
+  // (an algebraic loop through sgn: s = u, or s computed from u by blocks with feedthrough),
+  // each value of sgn may give an s of the other sign: the mode would change back at the same
+  // instant, and with its modes never settling the run would integrate a law that flips at
+  // every step, a wrong answer. Filippov's solution slides on s = 0 with sgn(s) the
+  // equivalent value that holds s there, which the block cannot compute from inside the loop:
+  // a mode that comes back at one instant is an error that says why.
+  void CheckConsistent(const Context& ctx, int before) {
+    const auto bit = [](int mode) { return 1u << static_cast<unsigned>(mode + 1); };
+    if (ctx.time() != changed_at_) {
+      changed_at_ = ctx.time();
+      visited_ = bit(before);
+    }
+    if ((visited_ & bit(sgn_[0])) != 0)
+      throw SimulationError(
+          ctx.time(),
+          label_ +
+              ": sgn(s) has no consistent value: s depends on the output u at the same instant "
+              "(an algebraic loop through sgn) and changes sign with each value of sgn(s) "
+              "(the loop slides on s = 0, which needs the equivalent control). Put a state or "
+              "a delay in the loop, or give the block a boundary > 0 (sat(s/boundary) instead "
+              "of sgn)");
+    visited_ |= bit(sgn_[0]);
+  }
+
+  const std::string label_;
   const double gain_, boundary_;
-  const bool zero_crossing_;  // a ZC mode is kept only for the discontinuous law
-  kit::SignModes sgn_;        // sgn(s) as frozen at the last major step or event
+  const bool zero_crossing_;          // a ZC mode is kept only for the discontinuous law
+  double changed_at_ = std::nan("");  // the instant of the last change of sgn(s)
+  unsigned visited_ = 0;              // the values sgn(s) took at that instant, as bits
+  kit::SignModes sgn_;                // sgn(s) as frozen at the last major step or event
 };
 
 BlockTypeInfo SlidingModeInfo() {
@@ -258,14 +300,16 @@ BlockTypeInfo SlidingModeInfo() {
        .family = "Two-wheeled balancing mobile robot",
        .description =
            "The sliding-mode control law u = ueq - gain*sgn(s) of the paper's (21) and (30): `s` "
-           "is "
-           "the sliding surface, `ueq` the equivalent control. With boundary > 0, sgn(s) is "
-           "replaced "
-           "by sat(s/boundary), a boundary layer that removes chattering (and the zero crossing). "
-           "With boundary 0, sgn is ZC: frozen while the solver integrates, changed at the located "
+           "is the sliding surface, `ueq` the equivalent control. With boundary > 0, sgn(s) is "
+           "replaced by sat(s/boundary), a boundary layer that removes chattering (and the zero "
+           "crossing). With boundary 0, sgn is ZC: frozen while the solver integrates, changed at "
+           "the located "
            "crossing; an s exactly 0 at the start gives sgn 0 at that instant only, then the sign "
-           "of "
-           "the side it leaves towards.",
+           "of the side it leaves towards. When s depends on u at the same instant (an algebraic "
+           "loop through sgn, such as the block fed by itself) and changes sign with each value "
+           "of sgn(s), sgn has no consistent value and the run fails with an error that says so "
+           "(the loop would slide on s = 0, which needs the equivalent control; a state or a "
+           "delay in the loop, or boundary > 0, gives it a solution).",
        .params = {{.name = "gain",
                    .required = true,
                    .description = "switching gain, in the units of u"},

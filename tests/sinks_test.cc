@@ -23,9 +23,7 @@ std::string Diagram(const std::string& blocks, const std::string& connections,
          connections;
 }
 
-bool Contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+using testing::Contains;
 
 // ---- Scope ----
 
@@ -184,6 +182,31 @@ TEST(SinksTest, StopPositiveAtStart) {
                                 "  - one -> stop\n", "start_time: 0.25, stop_time: 1"));
   EXPECT_EQ(r.exit_status, 1);
   EXPECT_EQ(r.final_time, 0.25);
+}
+
+// blocks.md's start rule: an input exactly on the threshold (0) at the start counts as
+// crossing it in the direction it leaves. sin t starts at 0 and rises, so it "first becomes
+// positive" at the start itself, and the run ends there (documented in the block's
+// description). Without zero crossings there is no start rule: the first major step with a
+// positive input ends it. Starting just below the threshold, the run goes on to the crossing.
+TEST(SinksTest, StopInputStartingOnZeroAndRisingEndsTheRunAtTheStart) {
+  const std::string blocks = "  s: {type: Sine}\n  stop: {type: Stop";
+  const std::string wires = "  - s -> stop\n";
+  RunResult r = RunYaml(Diagram(blocks + "}\n", wires, "stop_time: 10"));
+  ASSERT_EQ(r.exit_status, 0) << r.error;
+  EXPECT_EQ(r.final_time, 0);
+  RunResult fail = RunYaml(Diagram(blocks + ", fail: true}\n", wires, "stop_time: 10"));
+  EXPECT_EQ(fail.exit_status, 1);
+  EXPECT_EQ(fail.final_time, 0);
+  RunResult direct = RunYaml(Diagram(blocks + ", zero_crossing: false}\n", wires, "stop_time: 10"));
+  ASSERT_EQ(direct.exit_status, 0) << direct.error;
+  EXPECT_GT(direct.final_time, 0);
+  EXPECT_LE(direct.final_time, 10.0 / 50 + 1e-12);  // within the first step (max_step: auto)
+  // sin(t - 1e-3) starts below 0: it first becomes positive at t = 1e-3.
+  RunResult late = RunYaml(
+      Diagram("  s: {type: Sine, phase: -1e-3}\n  stop: {type: Stop}\n", wires, "stop_time: 10"));
+  ASSERT_EQ(late.exit_status, 0) << late.error;
+  EXPECT_NEAR(late.final_time, 1e-3, 1e-9);
 }
 
 TEST(SinksTest, StopNeverPositiveRunsToTheEnd) {

@@ -36,9 +36,7 @@ using testing::TempDir;
 
 constexpr double kPi = 3.14159265358979323846;
 
-bool Contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+using testing::Contains;
 
 // ---- an independent model: the coupled pair of twbmr-model.md ----
 
@@ -342,6 +340,43 @@ connections:
 )");
   ASSERT_EQ(b.exit_status, 0) << b.error;
   EXPECT_LT(std::abs(b.scopes.at("scope").At("x", 3)), 1e-6);
+}
+
+// SlidingMode fed by itself, u = ueq - gain*sgn(u): with |ueq| < gain no value of sgn is
+// consistent (+1 gives u < 0, -1 gives u > 0), and the only solution is Filippov's u = 0 on the
+// sliding surface. The block cannot compute that equivalent value from inside the loop: the run
+// fails at the start with a message that says why (before, it ran to the end with exit 0 and a
+// u that flipped between ueq - gain and ueq + gain at every step). |ueq| > gain has a
+// consistent sign and runs; the boundary layer (u = 0.3 - sat(u/0.1)) has the solution
+// u = 0.3/11.
+std::string SelfFedSlidingMode(double ueq, const std::string& extra) {
+  return R"(wiresim: 1
+simulation: {stop_time: 1}
+blocks:
+  ueq: {type: Constant, value: )" +
+         std::to_string(ueq) + R"(}
+  sm: {type: SlidingMode, gain: 1)" +
+         extra + R"(}
+  scope: {type: Scope, inputs: [u]}
+connections:
+  - ueq -> sm.ueq
+  - sm -> sm.s, scope.u
+)";
+}
+
+TEST(SlidingModeTest, FedByItselfWithoutAConsistentSignIsAClearError) {
+  RunResult r = RunYaml(SelfFedSlidingMode(0.3, ""));
+  EXPECT_EQ(r.exit_status, 1);
+  EXPECT_TRUE(Contains(r.error, "block 'sm' (SlidingMode)")) << r.error;
+  EXPECT_TRUE(Contains(r.error, "sgn(s) has no consistent value")) << r.error;
+  EXPECT_EQ(r.final_time, 0);
+  RunResult strong = RunYaml(SelfFedSlidingMode(1.5, ""));  // u = 1.5 - 1 = 0.5 > 0
+  ASSERT_EQ(strong.exit_status, 0) << strong.error;
+  for (const auto& row : strong.scopes.at("scope").rows) EXPECT_EQ(row[1], 0.5) << row[0];
+  RunResult layer = RunYaml(SelfFedSlidingMode(0.3, ", boundary: 0.1"));
+  ASSERT_EQ(layer.exit_status, 0) << layer.error;
+  for (const auto& row : layer.scopes.at("scope").rows)
+    EXPECT_NEAR(row[1], 0.3 / 11, 1e-9) << row[0];
 }
 
 TEST(SlidingModeTest, BadParameters) {
