@@ -21,16 +21,15 @@ std::string Join(const std::string& dir, const std::string& name) {
   return (std::filesystem::path(dir) / name).string();
 }
 
-// The run number a row starts with, or -1.
-long RunOf(const std::string& record) {
+}  // namespace
+
+long SummaryRowRun(const std::string& record) {
   long run = 0;
   size_t k = 0;
   for (; k < record.size() && record[k] >= '0' && record[k] <= '9'; ++k)
     run = run * 10 + (record[k] - '0');
   return k == 0 || k > 12 || k >= record.size() || record[k] != ',' ? -1 : run;
 }
-
-}  // namespace
 
 std::vector<std::string> CsvRecords(const std::string& text) {
   std::vector<std::string> records;
@@ -61,14 +60,14 @@ void SweepOutput::LoadExisting() {
                        "--resume: the summary's header is not this sweep's; refusing to mix");
   const long total = sweep_.total_runs();
   for (size_t i = 1; i < records.size(); ++i) {
-    const long run = RunOf(records[i]);
+    const long run = SummaryRowRun(records[i]);
     if (run < 0 || run >= total || !expected_(run))
       throw DiagramError({summary_path, static_cast<int>(i + 1), 1},
                          "--resume: a row that is not a run of this sweep");
     rows_[run].summary = records[i];
   }
   for (const std::string& m : CsvRecords(ReadWhole(Join(dir_, "messages.csv")))) {
-    const long run = RunOf(m);
+    const long run = SummaryRowRun(m);
     if (run >= 0 && rows_.count(run)) rows_[run].message = m;
   }
 }

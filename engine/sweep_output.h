@@ -61,5 +61,7 @@ void CheckInputDigests(const std::string& dir, const std::string& sweep_path);
 // Splits CSV text into records (a quoted field may hold line breaks); each keeps its newline.
 // A last record without a newline (a row cut short) is dropped.
 std::vector<std::string> CsvRecords(const std::string& text);
+// The run number a summary or messages record starts with ("7,..."), or -1.
+long SummaryRowRun(const std::string& record);
 
 }  // namespace wiresim

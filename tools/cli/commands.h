@@ -54,6 +54,14 @@ struct SweepArgs {
 };
 int Sweep(const SweepArgs& args);
 
+struct SweepMergeArgs {
+  std::string sweep;
+  std::vector<std::string> shard_dirs;
+  std::string output_dir = "out";
+  bool quiet = false;
+};
+int SweepMerge(const SweepMergeArgs& args);
+
 // Prints a DiagramError as FILE:LINE:COL: error: MESSAGE and returns 2.
 int ReportDiagramError(const std::exception& e);
 

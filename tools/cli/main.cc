@@ -121,6 +121,14 @@ int main(int argc, char** argv) {
   sweep->add_flag("--recompile", sweep_args.recompile,
                   "compile every run anew instead of re-binding parameters (same results)");
 
+  SweepMergeArgs merge_args;
+  CLI::App* merge = app.add_subcommand(
+      "sweep-merge", "join the shards of a sweep (--shard I/N directories) into one summary");
+  merge->add_option("sweep", merge_args.sweep, "the sweep file the shards ran")->required();
+  merge->add_option("shards", merge_args.shard_dirs, "the shards' output directories")->required();
+  merge->add_option("-o,--output", merge_args.output_dir, "output directory (default out)");
+  merge->add_flag("-q,--quiet", merge_args.quiet, "no summary line");
+
   std::string run_dir;
   CLI::App* plot = app.add_subcommand(
       "plot", "draw every Scope CSV of a run directory: DIR/<scope>.png and .svg (gnuplot)");
@@ -156,5 +164,6 @@ int main(int argc, char** argv) {
   if (plot->parsed()) status = Guarded([&] { return Plot(run_dir); });
   if (report->parsed()) status = Guarded([&] { return Report(run_dir, report_diagram); });
   if (sweep->parsed()) status = Guarded([&] { return Sweep(sweep_args); });
+  if (merge->parsed()) status = Guarded([&] { return SweepMerge(merge_args); });
   return CheckStdout(status);
 }
