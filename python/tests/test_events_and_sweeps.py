@@ -198,22 +198,11 @@ def _long_sweep(tmp_path, runs):
     return path
 
 
-def test_the_gil_is_released_while_a_sweep_runs(tmp_path):
+def test_the_gil_is_released_while_a_sweep_runs(tmp_path, ticks_while):
     path = _long_sweep(tmp_path, 300)
-    done, ticks, results = threading.Event(), [], []
-
-    def sweep():
-        results.append(wiresim.sweep(path, jobs=1))
-        done.set()
-
-    worker = threading.Thread(target=sweep)
-    worker.start()
-    while not done.is_set():
-        ticks.append(1)  # runs only while the sweep does not hold the GIL
-        done.wait(0.001)
-    worker.join()
-    assert len(results[0]) == 300 and np.all(results[0]["status"] == "ok")
-    assert len(ticks) > 5, "the main thread was blocked during the sweep"
+    summary, ticks = ticks_while(lambda: wiresim.sweep(path, jobs=1))
+    assert len(summary) == 300 and np.all(summary["status"] == "ok")
+    assert ticks > 5, "the main thread was blocked during the sweep"
 
 
 def test_ctrl_c_stops_a_sweep(tmp_path):

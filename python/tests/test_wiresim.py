@@ -109,25 +109,13 @@ def test_linearize_gives_the_robots_model_as_numpy():
     assert len(lin.states) == 4 and lin.C.shape[1] == 4
 
 
-def test_the_gil_is_released_while_a_run_integrates():
+def test_the_gil_is_released_while_a_run_integrates(ticks_while):
     diagram = SOURCE / "diagrams/fig5_nominal.yaml"
-    done, ticks = threading.Event(), []
-    results = []
-
-    def simulate():
-        # 200 s of simulated time: long enough (hundreds of ms) that a main thread locked out
-        # by a held GIL would tick at most once or twice, however fast the machine.
-        results.append(wiresim.run(diagram, stop_time=200))
-        done.set()
-
-    worker = threading.Thread(target=simulate)
-    worker.start()
-    while not done.is_set():
-        ticks.append(1)  # runs only while the worker does not hold the GIL
-        done.wait(0.001)
-    worker.join()
-    assert results[0].status == "ok"
-    assert len(ticks) > 5, "the main thread was blocked during the run"
+    # 200 s of simulated time: long enough (hundreds of ms) that a main thread locked out by a
+    # held GIL would tick at most once or twice, however fast the machine.
+    result, ticks = ticks_while(lambda: wiresim.run(diagram, stop_time=200))
+    assert result.status == "ok"
+    assert ticks > 5, "the main thread was blocked during the run"
 
 
 def test_a_scope_as_a_pandas_dataframe(decay):
