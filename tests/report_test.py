@@ -85,6 +85,8 @@ def check_run_facts(facts, run_yaml):
                                        f"{shown.get(key)}")
     digest = re.search(r"sha256: ([0-9a-f]{64})", run_yaml).group(1)
     check(digest in shown.get("files", ""), "the diagram's SHA-256 is not on the page")
+    check(shown.get("files", "").startswith("[{path: "),
+          f"the files are not one flow list: {shown.get('files')!r}")
     check(shown.get("simulation.rel_tol") == "1e-10" and "statistics.steps" in shown,
           "the run's settings and statistics are not on the page")
 

@@ -143,8 +143,12 @@ void FlattenYaml(const YAML::Node& node, const std::string& path, std::ostringst
           rows);
     return;
   }
+  // In flow style throughout (a list of mappings, such as `files`, on one line): the
+  // Flow manipulator alone styles only the outermost collection of a node.
+  YAML::Node styled = YAML::Clone(node);
+  styled.SetStyle(YAML::EmitterStyle::Flow);
   YAML::Emitter flow;
-  flow << YAML::Flow << node;
+  flow << styled;
   rows << "<tr><th>" << Html(path) << "</th><td>" << Html(flow.c_str()) << "</td></tr>\n";
 }
 
