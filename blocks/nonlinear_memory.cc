@@ -152,19 +152,136 @@ BlockTypeInfo RateLimiterInfo() {
 WIRESIM_REGISTER_BLOCK(RateLimiterInfo);
 
 // ---------------------------------------------------------------------------------------------
+// The extreme of a smooth input from its samples in time order (the solver's dense output,
+// sampled inside every step): the most extreme sample with up to four before it and two after,
+// and the extreme of the polynomial through those points (degree up to 6), found by Newton's method
+// on its derivative. For an input known exactly at the samples (a source) the extreme comes out
+// to about h^4 in time and far better in value (h the sample spacing); for an integrated
+// input, to the solver's accuracy.
+class ExtremeTracker {
+ public:
+  struct Sample {
+    double t = 0, u = 0;
+  };
+
+  // Starts anew at (t, u), looking for a maximum (sign +1) or a minimum (-1).
+  void Reset(int sign, double t, double u) {
+    sign_ = sign;
+    window_.assign(1, Sample{t, u});
+    best_ = 0;
+    recent_.assign(1, Sample{t, u});
+  }
+
+  // A sample after the last one (one at or before it, from a step sampled again, is dropped).
+  void Add(double t, double u) {
+    if (!(t > recent_.back().t)) return;
+    if (sign_ * (u - window_[best_].u) > 0) {
+      window_.assign(recent_.begin(), recent_.end());
+      window_.push_back(Sample{t, u});
+      best_ = window_.size() - 1;
+    } else if (window_.size() - best_ < 3) {
+      window_.push_back(Sample{t, u});
+    }
+    recent_.push_back(Sample{t, u});
+    if (recent_.size() > 4) recent_.erase(recent_.begin());
+  }
+
+  // The input's slope at t, where it is u, from the cubic through the last three samples and
+  // (t, u) (at the last sample itself, the quadratic through the three); NaN with fewer
+  // samples. A function of t on one step's dense output, so the engine can locate its zero.
+  double SlopeAt(double t, double u) const {
+    if (recent_.size() < 3) return std::nan("");
+    const double t0 = recent_.back().t;
+    std::vector<double> x, c;
+    for (auto r = recent_.end() - 3; r != recent_.end(); ++r) {
+      x.push_back(r->t - t0);
+      c.push_back(r->u);
+    }
+    if (t > t0) {
+      x.push_back(t - t0);
+      c.push_back(u);
+    }
+    const size_t n = x.size();
+    for (size_t k = 1; k < n; ++k)
+      for (size_t i = n - 1; i >= k; --i) c[i] = (c[i] - c[i - 1]) / (x[i] - x[i - k]);
+    return Evaluate(x, c, x.back()).first;
+  }
+
+  // The extreme: of the polynomial through the window when it has one between the window's
+  // ends (or just past its end, when the best sample is the last), else the best sample.
+  Sample Extreme() const {
+    const Sample best = window_[best_];
+    const size_t n = window_.size();
+    if (n < 3 || best_ == 0) return best;
+    // Newton's divided differences on s = t - best.t (for conditioning).
+    std::vector<double> x(n), c(n);
+    for (size_t i = 0; i < n; ++i) {
+      x[i] = window_[i].t - best.t;
+      c[i] = window_[i].u;
+    }
+    for (size_t k = 1; k < n; ++k)
+      for (size_t i = n - 1; i >= k; --i) c[i] = (c[i] - c[i - 1]) / (x[i] - x[i - k]);
+    // With the best sample the last, the release came just before the extreme (the slope's
+    // extrapolation turned first): the extreme lies a little ahead, within the window's length.
+    const double reach = best_ + 1 == n ? 2 * x.back() - x.front() : x.back();
+    double s = 0;
+    for (int iteration = 0; iteration < 30; ++iteration) {
+      const Derivatives d = Evaluate(x, c, s);
+      if (!(sign_ * d.second < 0)) return best;  // not a maximum (minimum) there
+      const double next = std::clamp(s - d.first / d.second, x.front(), reach);
+      if (next == s) break;
+      s = next;
+    }
+    const double value = Evaluate(x, c, s).value;
+    if (!(sign_ * (value - best.u) >= 0)) return best;
+    return Sample{best.t + s, value};
+  }
+
+ private:
+  struct Derivatives {
+    double value, first, second;
+  };
+  // The Newton-form polynomial and its first two derivatives at s (Horner).
+  static Derivatives Evaluate(const std::vector<double>& x, const std::vector<double>& c,
+                              double s) {
+    Derivatives d{c.back(), 0, 0};
+    for (size_t i = c.size() - 1; i-- > 0;) {
+      d.second = d.second * (s - x[i]) + 2 * d.first;
+      d.first = d.first * (s - x[i]) + d.value;
+      d.value = d.value * (s - x[i]) + c[i];
+    }
+    return d;
+  }
+
+  int sign_ = 1;
+  std::vector<Sample> window_;  // up to four samples, the best, up to two more
+  size_t best_ = 0;
+  std::vector<Sample> recent_;  // the last four samples
+};
+
+// ---------------------------------------------------------------------------------------------
 // Backlash: a gear with play of width `deadband`; elementwise.
 //
 //   in --> [Backlash] --> out   (inherited width)
 //
 // With h = deadband/2, each element is free (the output holds), driven up (out = u - h) or
 // driven down (out = u + h). Free, the output is held until the input has moved h past it: ZC
-// on u - (held + h) (rising: driven up) and u - (held - h) (falling: driven down). Driven up,
-// the block keeps the input's value at the last major step, u_last, the largest so far; the
-// input turning back is located as the crossing of u - u_last, and the output is then held at
-// the input's extreme - h, the extreme estimated from the parabola through the last two major
-// steps and the release point (driven down alike, with + h). That puts the held value within
-// the solver's accuracy of the true extreme, not within one step of it. Without zero_crossing
-// the output is the play operator clamp(y, u - h, u + h) on the output y of the last major step.
+// on u - (held + h) (rising: driven up) and u - (held - h) (falling: driven down).
+//
+// Driven up, the release is a located zero crossing too: of the input's slope, which the
+// block takes from the input itself. It keeps a history of the input (the engine samples the
+// dense output inside every accepted step, 64 points a step while an element is driven), and
+// its ZC function is the slope at t of the cubic through the last three samples and (t, u(t)):
+// on one step's dense output a function of t, whose zero the engine locates just after the
+// input has turned (after by the extrapolation's error, about u''''/24 times the step cubed, in
+// slope). Until a step has been sampled it is u - u_last, u_last the input at the last major
+// step, and a turn that no crossing caught is seen at the next major step. At the release the
+// output holds at the extreme of the local polynomial through the samples around the largest
+// one, - h (driven down alike, with + h), and the extreme's instant is reported in events.csv
+// ("release"). Between the extreme and the located crossing the output still follows the
+// input.
+// Without zero_crossing the output is the play operator clamp(y, u - h, u + h) on the output y
+// of the last major step.
 class Backlash : public Block {
  public:
   explicit Backlash(const BlockParams& p)
@@ -173,6 +290,7 @@ class Backlash : public Block {
         initial_(kit::ScalarOrVector(p, "initial")) {
     DeclareInput("in");
     DeclareOutput("out", initial_.width());
+    if (zero_crossing_) DeclareHistory();
   }
 
   void Setup() override {
@@ -203,12 +321,10 @@ class Backlash : public Block {
         if (u > e.held + half_) Engage(e, Drive::kUp, ctx.time(), u);
         if (u < e.held - half_) Engage(e, Drive::kDown, ctx.time(), u);
       } else if (Sign(e) * (u - e.last_u) >= 0) {
-        e.previous_t = e.last_t;  // still driven: the newest extreme so far
-        e.previous_u = e.last_u;
-        e.last_t = ctx.time();
-        e.last_u = u;
+        e.last_u = u;                // still driven: the newest extreme so far
+        e.input.Add(ctx.time(), u);  // (the step's end, unless the engine sampled it already)
       } else {
-        Release(e, ctx.time(), u);  // turned back within the last step, no crossing located
+        Release(ctx, e, u);  // turned back within the last step, no crossing located
       }
       changed |= e.drive != before;
     }
@@ -223,7 +339,9 @@ class Backlash : public Block {
         g[2 * i] = u - (e.held + half_);
         g[2 * i + 1] = u - (e.held - half_);
       } else {
-        g[2 * i] = u - e.last_u;
+        // The input's slope, from its samples; u - u_last until there are enough of them.
+        const double slope = e.input.SlopeAt(ctx.time(), u);
+        g[2 * i] = std::isnan(slope) ? u - e.last_u : slope;
         g[2 * i + 1] = Sign(e);
       }
     }
@@ -240,19 +358,30 @@ class Backlash : public Block {
         else if (directions[2 * i + 1] < 0)
           Engage(e, Drive::kDown, ctx.time(), u);
       } else if (d == -Sign(e)) {
-        Release(e, ctx.time(), u);
+        Release(ctx, e, u);
       }
     }
+  }
+
+  // The input inside every accepted step, for the extremes of the driven elements.
+  void SampleHistory(Context& ctx) override {
+    for (size_t i = 0; i < elements_.size(); ++i)
+      if (elements_[i].drive != Drive::kFree) elements_[i].input.Add(ctx.time(), Input(ctx, i));
+  }
+
+  double HistorySpacing() const override {
+    for (const Element& e : elements_)
+      if (e.drive != Drive::kFree) return 0;  // as dense as the engine samples (64 a step)
+    return kInfinity;
   }
 
  private:
   enum class Drive : char { kFree, kUp, kDown };
   struct Element {
     Drive drive = Drive::kFree;
-    double held = 0;  // the output while free
-    // Driven: the input at the last two major steps (previous_t NaN: only one so far).
-    double last_t = 0, last_u = 0;
-    double previous_t = std::nan(""), previous_u = 0;
+    double held = 0;         // the output while free
+    double last_u = 0;       // driven: the input at the last major step
+    ExtremeTracker input{};  // driven: the input's samples around its extreme so far
   };
 
   static int Sign(const Element& e) { return e.drive == Drive::kUp ? 1 : -1; }
@@ -273,36 +402,19 @@ class Backlash : public Block {
 
   void Engage(Element& e, Drive drive, double t, double u) const {
     e.drive = drive;
-    e.last_t = t;
     e.last_u = u;
-    e.previous_t = std::nan("");
+    e.input.Reset(Sign(e), t, u);
   }
 
-  // Driven, the input turned back at some instant before t: hold at its extreme -+ h.
-  void Release(Element& e, double t, double u) const {
+  // Driven, the input turned back before now: hold at its extreme -+ h.
+  void Release(const Context& ctx, Element& e, double u) const {
+    e.input.Add(ctx.time(), u);
+    const ExtremeTracker::Sample extreme = e.input.Extreme();
     const int s = Sign(e);
-    double extreme = s > 0 ? std::max(e.last_u, u) : std::min(e.last_u, u);
-    if (!std::isnan(e.previous_t))
-      extreme = ParabolaExtreme(e.previous_t, e.previous_u, e.last_t, e.last_u, t, u, extreme, s);
-    e.held = extreme - s * half_;
+    e.held = extreme.u - s * half_;
     e.drive = Drive::kFree;
-  }
-
-  // The extreme of the parabola through three points, if it has one of the right kind (a
-  // maximum for s = +1) between the first and the last (the input rose from t0 to t1 and was
-  // back at u1 by t2, so its extreme may lie on either side of t1); else `fallback`.
-  static double ParabolaExtreme(double t0, double u0, double t1, double u1, double t2, double u2,
-                                double fallback, int s) {
-    if (!(t0 < t1 && t1 < t2)) return fallback;
-    // Newton's divided differences.
-    const double d01 = (u1 - u0) / (t1 - t0), d12 = (u2 - u1) / (t2 - t1);
-    const double c = (d12 - d01) / (t2 - t0);
-    if (!(s * c < 0)) return fallback;  // no maximum (minimum) there
-    // u(t) = u0 + d01 (t - t0) + c (t - t0)(t - t1), whose slope is zero at the vertex.
-    const double vertex = 0.5 * (t0 + t1) - d01 / (2 * c);
-    if (!(vertex >= t0 && vertex <= t2)) return fallback;
-    const double value = u0 + d01 * (vertex - t0) + c * (vertex - t0) * (vertex - t1);
-    return s > 0 ? std::max(value, fallback) : std::min(value, fallback);
+    ctx.ReportEvent("release",
+                    "extreme " + FormatDouble(extreme.u) + " at t=" + FormatDouble(extreme.t));
   }
 
   const bool zero_crossing_;
@@ -318,10 +430,13 @@ BlockTypeInfo BacklashInfo() {
       .description =
           "A gear with play (Simulink's Backlash), elementwise: the output holds until the input "
           "has moved deadband/2 past it, then follows at u - deadband/2 (driven up) or u + "
-          "deadband/2 (driven down). ZC at engagement; the release, when the input turns, holds "
-          "the output at the input's extreme -+ deadband/2, the extreme estimated to the "
-          "solver's accuracy (a parabola through the last two major steps and the located "
-          "instant the input is back at its last value). `initial` is the output at the start. "
+          "deadband/2 (driven down). ZC at engagement and at the release: when the input turns, "
+          "the crossing of the input back through its value at the last major step is located, "
+          "and the output holds at the input's extreme -+ deadband/2, the extreme found to the "
+          "solver's accuracy from the input sampled inside the solver's steps (64 points a step "
+          "while driven); its instant is the \"release\" row of events.csv. Between the extreme "
+          "and that crossing (less than one solver step) the output still follows the input. "
+          "`initial` is the output at the start. "
           "With zero_crossing: false the output is clamp(y, u - deadband/2, u + deadband/2) on "
           "the output y of the last major step.",
       .params = {{.name = "deadband",

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <string>
 #include <vector>
@@ -121,6 +122,56 @@ TEST(QuantizerTest, SwitchingInstantsOfASine) {
     EXPECT_NEAR(row[2], PiecewiseIntegral(level, switches, row[0]), tolerance) << row[0];
 }
 
+// A CLI run of `diagram` with --events: the rows of events.csv and the Scope's CSV.
+struct EventRun {
+  struct Row {
+    double t;
+    std::string event, detail;
+  };
+  std::vector<Row> rows;
+  ScopeData scope;
+  // The instants of the located zero crossings.
+  std::vector<double> CrossingInstants() const {
+    std::vector<double> t;
+    for (const Row& r : rows)
+      if (r.event == "zero_crossing") t.push_back(r.t);
+    return t;
+  }
+  // The instants of the extremes that Backlash "release" rows report ("extreme U at t=T").
+  std::vector<double> ReleaseInstants() const {
+    std::vector<double> t;
+    for (const Row& r : rows) {
+      const size_t at = r.detail.find(" at t=");
+      if (r.event == "release" && at != std::string::npos)
+        t.push_back(std::stod(r.detail.substr(at + 6)));
+    }
+    return t;
+  }
+};
+
+EventRun RunWithEvents(const std::string& diagram) {
+  const std::string dir = TempDir();
+  std::ofstream(dir + "/diagram.yaml") << diagram;
+  CliResult r = RunCli("run diagram.yaml -o out --events", dir);
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+  EventRun run;
+  std::ifstream in(dir + "/out/events.csv");
+  std::string line;
+  std::getline(in, line);  // time,block,event,detail
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    size_t from = 0;
+    for (int k = 0; k < 3; ++k) {
+      const size_t comma = line.find(',', from);
+      f.push_back(line.substr(from, comma - from));
+      from = comma == std::string::npos ? line.size() : comma + 1;
+    }
+    run.rows.push_back({std::stod(f[0]), f[2], line.substr(from)});
+  }
+  run.scope = ReadCsv(dir + "/out/scope.csv");
+  return run;
+}
+
 // ---- RateLimiter ----
 
 // The exact output of a RateLimiter on u = sin t from y(0) = 0: tracking, y' = (u - y)/tau has
@@ -145,6 +196,12 @@ class RateLimiterReference {
     return Y(segments_[k], t);
   }
   size_t switches() const { return segments_.size() - 1; }
+  // The instants where the mode changes.
+  std::vector<double> SwitchTimes() const {
+    std::vector<double> t;
+    for (size_t k = 1; k < segments_.size(); ++k) t.push_back(segments_[k].t0);
+    return t;
+  }
 
  private:
   struct Segment {
@@ -222,6 +279,33 @@ TEST(RateLimiterTest, SineAgainstThePiecewiseClosedForm) {
   EXPECT_GE(r.events, static_cast<long>(exact.switches()));
 }
 
+TEST(RateLimiterTest, SwitchingInstantsAgainstTheBisectedClosedForm) {
+  // The located instants (events.csv) where a slope limit engages or lets go, against the
+  // instants bisected on the closed forms. The instants are as good as the integrated y they
+  // depend on (an error dy moves one by dy / |u' - y'|): with the default tolerances they are
+  // measured within 5.5e-6 s, at rel_tol 1e-10 within 3.1e-9 s; the bound follows the tolerance.
+  RateLimiterReference exact(0.5, -0.7, 0.2, 10);
+  const std::vector<double> want = exact.SwitchTimes();
+  ASSERT_EQ(want.size(), 7u);
+  for (const auto& [settings, tolerance] :
+       {std::pair<std::string, double>{"stop_time: 10", 2e-5},
+        {"stop_time: 10, rel_tol: 1e-10, abs_tol: 1e-12", 1e-8}}) {
+    SCOPED_TRACE(settings);
+    EventRun e = RunWithEvents(Diagram(R"(  sine: {type: Sine}
+  rl: {type: RateLimiter, rising: 0.5, falling: -0.7, time_constant: 0.2}
+  scope: {type: Scope, inputs: [y]}
+)",
+                                       "  - sine -> rl\n  - rl -> scope.y\n", settings));
+    const std::vector<double> got = e.CrossingInstants();
+    ASSERT_EQ(got.size(), want.size());
+    for (size_t k = 0; k < want.size(); ++k) EXPECT_NEAR(got[k], want[k], tolerance) << k;
+    // And the output between them, against the closed form of each piece.
+    double worst = 0;
+    for (const auto& row : e.scope.rows) worst = std::max(worst, std::abs(row[1] - exact(row[0])));
+    EXPECT_LT(worst, 100 * tolerance);
+  }
+}
+
 TEST(RateLimiterTest, StepWithTheDefaultTimeConstant) {
   // A unit step at t = 1 through rising 0.5: y = 0.5 (t - 1) until (1 - y)/tau = 0.5, i.e.
   // y = 1 - 5e-4 at t1 = 1 + (1 - 5e-4)/0.5; then y = 1 - 5e-4 exp(-(t - t1)/1e-3).
@@ -269,9 +353,11 @@ TEST(BacklashTest, EngageDriveAndReleaseAtTheExtremeDirect) {
   }
   h.SetTime(1.2);
   h.SetInput(0, {u(1.2)});
-  EXPECT_LT(h.ZeroCrossings()[0], 0);  // back below the last major step's input
+  // The ZC function is the input's slope from its samples (here the major steps' inputs):
+  // the cubic through the parabola's samples is the parabola, whose slope at 1.2 is -0.4.
+  EXPECT_NEAR(h.ZeroCrossings()[0], -0.4, 1e-12);
   h.Cross({-1, 0});
-  EXPECT_NEAR(h.OutputScalar(), 0.5, 1e-15);
+  EXPECT_NEAR(h.OutputScalar(), 0.5, 1e-14);  // the parabola's top (1) minus 1/2
 }
 
 // Backlash of sin t from 0, deadband 1: 0 until sin t = 1/2, then driven up to the top (1/2),
@@ -286,31 +372,52 @@ double BacklashOfSine(double t) {
   return std::sin(t) - 0.5;
 }
 
-TEST(BacklashTest, SineFromASourceAndFromAnOscillator) {
-  // The sine from a Sine block, and from the oscillator x'' = -x (whose states let the solver
-  // take long steps, so the extremes fall inside steps).
-  for (bool oscillator : {false, true}) {
-    SCOPED_TRACE(oscillator ? "oscillator" : "Sine block");
-    std::string source = oscillator ? R"(  v: {type: Integrator, initial: 1}
-  x: {type: Integrator}
-  neg: {type: Gain, gain: -1}
-)"
-                                    : "  x: {type: Sine}\n";
-    std::string wires = oscillator ? "  - v -> x\n  - x -> neg\n  - neg -> v\n" : "";
-    RunResult r = RunYaml(Diagram(source + R"(  bl: {type: Backlash}
+TEST(BacklashTest, SineFromASourceAgainstTheClosedForm) {
+  // u = sin t: engaged at pi/6 (sin t = 1/2), released at each extreme pi/2 + k pi, engaged
+  // again where the input is a deadband past the held value (pi, 2 pi, 3 pi). The release is
+  // located as the zero of the input's slope taken from its samples inside the solver's steps,
+  // and the extreme from the polynomial through the samples around it.
+  EventRun e = RunWithEvents(Diagram(R"(  x: {type: Sine}
+  bl: {type: Backlash}
   scope: {type: Scope, inputs: [y]}
 )",
-                                  wires + "  - x -> bl\n  - bl -> scope.y\n"));
-    ASSERT_EQ(r.exit_status, 0) << r.error;
-    double worst = 0;
-    for (const auto& row : Scope(r).rows)
-      worst = std::max(worst, std::abs(row[1] - BacklashOfSine(row[0])));
-    // The held values are the extremes of the input as the parabola through the last two
-    // major steps and the release point estimates them: with the default max_step (span/50)
-    // the error is measured at 7.7e-4 (Sine block) and 1.8e-4 (oscillator), O(h^3) in the
-    // step; the true extreme between steps is not seen by the block.
-    EXPECT_LT(worst, 2e-3);
-  }
+                                     "  - x -> bl\n  - bl -> scope.y\n"));
+  const std::vector<double> releases = e.ReleaseInstants();
+  ASSERT_EQ(releases.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) EXPECT_NEAR(releases[k], kPi / 2 + k * kPi, 1e-9) << k;
+  // Engagements: pi/6, then pi, 2 pi, 3 pi (the other crossings are the releases' own).
+  std::vector<double> engaged;
+  for (double t : e.CrossingInstants())
+    if (std::abs(std::remainder(t, kPi)) < 1e-3 || std::abs(t - kPi / 6) < 1e-3)
+      engaged.push_back(t);
+  ASSERT_EQ(engaged.size(), 4u);
+  EXPECT_NEAR(engaged[0], kPi / 6, 1e-9);
+  for (size_t k = 1; k < 4; ++k) EXPECT_NEAR(engaged[k], k * kPi, 1e-9) << k;
+  // The output everywhere, the held values included (measured: 0 difference on the grid).
+  double worst = 0;
+  for (const auto& row : e.scope.rows)
+    worst = std::max(worst, std::abs(row[1] - BacklashOfSine(row[0])));
+  EXPECT_LT(worst, 1e-9);
+}
+
+TEST(BacklashTest, SineFromAnOscillatorToTheSolversAccuracy) {
+  // x'' = -x from x'(0) = 1: the input is integrated (global error about 2e-5 by t = 10 at the
+  // default tolerances), so releases and held values are as good as the input: 1e-4.
+  EventRun e = RunWithEvents(Diagram(R"(  v: {type: Integrator, initial: 1}
+  x: {type: Integrator}
+  neg: {type: Gain, gain: -1}
+  bl: {type: Backlash}
+  scope: {type: Scope, inputs: [y]}
+)",
+                                     "  - v -> x\n  - x -> neg\n  - neg -> v\n"
+                                     "  - x -> bl\n  - bl -> scope.y\n"));
+  const std::vector<double> releases = e.ReleaseInstants();
+  ASSERT_EQ(releases.size(), 3u);
+  for (size_t k = 0; k < 3; ++k) EXPECT_NEAR(releases[k], kPi / 2 + k * kPi, 1e-4) << k;
+  double worst = 0;
+  for (const auto& row : e.scope.rows)
+    worst = std::max(worst, std::abs(row[1] - BacklashOfSine(row[0])));
+  EXPECT_LT(worst, 1e-4);
 }
 
 TEST(BacklashTest, WithoutZeroCrossingsThePlayOperatorAtMajorSteps) {
