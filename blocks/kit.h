@@ -46,9 +46,11 @@
 // - Write BlockTypeInfo, ParamSpec and PortDoc with designated initializers (named fields, in
 //   their declaration order), never positionally: `{"upper", ParamKind::kScalar, ".inf", false,
 //   "", "...", true}` cannot be read without counting.
-// - Register with kit::Describe<Class>(info) and WIRESIM_REGISTER_BLOCK: Describe fills the
-//   factory and parses every default once, at registration (a default that is not YAML, or a
-//   required parameter with a default, fails every test at start-up, not a user's diagram).
+// - Register with kit::Describe<Class>(info) (or kit::Describe(info, factory)) and
+//   WIRESIM_REGISTER_BLOCK: Describe fills the factory and checks every default at
+//   registration (a default that is not YAML, or a required parameter with a default, fails
+//   every test at start-up, not a user's diagram); the flattener parses each default once per
+//   process and every instance shares it.
 // - Read and check parameters in the constructor only, with the readers below; they throw
 //   ParamError(name, message), which the compiler turns into FILE:LINE:COL of that parameter
 //   ("block 'x' (Type): parameter 'p': message"). A parameter set that cannot work is an error
