@@ -242,6 +242,22 @@ class ModalBlock : public Block {
   void Start(Context& /*ctx*/) override { modes_.Reset(); }
 
   bool zero_crossing() const { return zero_crossing_; }
+
+  // The usual UpdateModes: each element's mode follows its input x = Element(input 0, i), as
+  // `follow(i, x)` says: {the mode for x, whether x sits exactly on a threshold}. Returns true
+  // when a mode changed; false (and nothing done) without zero_crossing.
+  template <class Follow>
+  bool FollowInputs(const Context& ctx, Follow follow) {
+    if (!zero_crossing_) return false;
+    std::span<const double> u = ctx.input(0);
+    bool changed = false;
+    for (size_t i = 0; i < modes_.size(); ++i) {
+      const auto [mode, on_threshold] = follow(i, Element(u, i));
+      changed |= modes_.Follow(i, mode, on_threshold, ctx.time());
+    }
+    return changed;
+  }
+
   ElementModes modes_;
 
  private:

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "blocks/kit.h"
@@ -34,14 +35,9 @@ class DeadZone : public kit::ModalBlock {
   }
 
   bool UpdateModes(Context& ctx) override {
-    if (!zero_crossing()) return false;
-    std::span<const double> u = ctx.input(0);
-    bool changed = false;
-    for (size_t i = 0; i < modes_.size(); ++i) {
-      const double x = kit::Element(u, i);
-      changed |= modes_.Follow(i, Region(x, modes_[i]), false, ctx.time());
-    }
-    return changed;
+    return FollowInputs(ctx, [this](size_t i, double x) {
+      return std::pair{Region(x, modes_[i]), false};  // on an edge Region keeps the mode
+    });
   }
 
   void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
@@ -121,16 +117,10 @@ class Quantizer : public kit::ModalBlock {
   }
 
   bool UpdateModes(Context& ctx) override {
-    if (!zero_crossing()) return false;
-    std::span<const double> u = ctx.input(0);
-    bool changed = false;
-    for (size_t i = 0; i < modes_.size(); ++i) {
-      const double x = kit::Element(u, i);
+    return FollowInputs(ctx, [this](size_t i, double x) {
       const int k = modes_[i];
-      const bool on_boundary = x == Boundary(k, +1) || x == Boundary(k, -1);
-      changed |= modes_.Follow(i, Level(x), on_boundary, ctx.time());
-    }
-    return changed;
+      return std::pair{Level(x), x == Boundary(k, +1) || x == Boundary(k, -1)};
+    });
   }
 
   void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
