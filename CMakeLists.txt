@@ -104,6 +104,14 @@ find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(wiresim PRIVATE nlohmann_json::nlohmann_json)
 # `wiresim --version` prints the project's version above.
 target_compile_definitions(wiresim PRIVATE WIRESIM_VERSION="${PROJECT_VERSION}")
+# MPI, optional: `mpirun -n K wiresim sweep` (tools/cli/sweep_mpi.cc) when CMake finds an MPI
+# (Debian's libopenmpi-dev); without it the sweep runs on one machine (threads, --shard).
+find_package(MPI COMPONENTS C QUIET)
+if(MPI_C_FOUND)
+  target_link_libraries(wiresim PRIVATE MPI::MPI_C)
+  # The C API only: mpi.h would otherwise pull in the C++ bindings (libmpi_cxx).
+  target_compile_definitions(wiresim PRIVATE WIRESIM_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+endif()
 
 if(WIRESIM_BUILD_TESTS)
   enable_testing()
@@ -225,4 +233,10 @@ if(WIRESIM_FUZZ)
   target_link_libraries(diagram_fuzzer PRIVATE wiresim_blocks wiresim_engine)
   target_compile_definitions(diagram_fuzzer PRIVATE WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_options(diagram_fuzzer PRIVATE -fsanitize=fuzzer)
+endif()
+
+# The MPI sweep test (tests/sweep_mpi_test.cc) runs `mpirun -n 2`; it skips, saying so, when
+# CMake found no MPI.
+if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE AND TARGET wiresim_tests)
+  target_compile_definitions(wiresim_tests PRIVATE WIRESIM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()

@@ -64,17 +64,28 @@ bool ExecuteRuns(const SweepRunner& runner, const std::vector<long>& runs,
   std::vector<std::thread> threads;
   for (int j = 0; j < jobs; ++j) threads.emplace_back([&] { Work(runner, runs, options, q); });
   std::exception_ptr error;
+  auto take = [&]() -> long {
+    if (options.interrupt && *options.interrupt) return -1;
+    const size_t k = q.next.fetch_add(1);
+    return k < runs.size() ? runs[k] : -1;
+  };
+  const auto wait = std::chrono::milliseconds(options.serve ? 1 : 100);
+  auto last_tick = std::chrono::steady_clock::now();
   std::unique_lock<std::mutex> lock(q.mutex);
   while (true) {
-    q.ready.wait_for(lock, std::chrono::milliseconds(100),
-                     [&q] { return !q.results.empty() || q.workers_left == 0; });
+    q.ready.wait_for(lock, wait, [&q] { return !q.results.empty() || q.workers_left == 0; });
     std::deque<RunResult> batch;
     batch.swap(q.results);
     const bool finished = q.workers_left == 0;
     lock.unlock();
     try {
       for (RunResult& r : batch) on_result(std::move(r));
-      if (options.tick) options.tick();
+      if (options.serve) options.serve(take);
+      const auto now = std::chrono::steady_clock::now();
+      if (options.tick && (!options.serve || now - last_tick > std::chrono::milliseconds(100))) {
+        options.tick();
+        last_tick = now;
+      }
     } catch (...) {
       // A write error: stop the workers, then report it.
       if (!error) error = std::current_exception();

@@ -20,6 +20,10 @@ struct ExecuteOptions {
   const volatile std::sig_atomic_t* interrupt = nullptr;
   // Called on the calling thread about ten times a second (progress bars).
   std::function<void()> tick;
+  // Called on the calling thread about every millisecond while the workers run (an MPI rank 0
+  // answering other ranks): `take` hands out the next run not yet taken (-1: none is left),
+  // from the same queue as the worker threads.
+  std::function<void(const std::function<long()>& take)> serve;
 };
 
 // Carries out `runs`. Returns false when interrupted (every result handed over is complete).

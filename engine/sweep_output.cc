@@ -92,6 +92,11 @@ void SweepOutput::Add(const RunResult& r) {
   WriteReady();
 }
 
+void SweepOutput::AddRows(long run, std::string summary, std::string message) {
+  rows_[run] = {std::move(summary), std::move(message)};
+  WriteReady();
+}
+
 void SweepOutput::WriteRows(const Rows& rows) {
   summary_ << rows.summary;
   messages_ << rows.message;

@@ -31,6 +31,8 @@ class SweepOutput {
   void Begin();
   // One run's result: its rows (written when their turn comes) and its kept Scope CSVs.
   void Add(const RunResult& r);
+  // A run's rows made elsewhere (another MPI rank), its kept CSVs already written.
+  void AddRows(long run, std::string summary, std::string message);
   // Writes every row not yet written, in run order, and closes the files.
   void Finish();
 

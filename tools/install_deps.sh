@@ -6,6 +6,7 @@ packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev li
           nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil libssl-dev graphviz
           pybind11-dev python3-dev python3-numpy)
 packages+=(libsuitesparse-dev)  # KLU for the optimized CVODE (tools/build_sundials.sh)
+packages+=(libopenmpi-dev)  # optional MPI: mpirun -n K wiresim sweep (found by CMake's FindMPI)
 # Only the test suite (tools/test.sh passes --test): a headless browser for the report page,
 # pytest for the Python bindings.
 [ "${1:-}" = "--test" ] && packages+=(chromium python3-pytest python3-matplotlib)

@@ -12,6 +12,7 @@
 #include "engine/sweep_output.h"
 #include "engine/sweep_runner.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/sweep_mpi.h"
 
 namespace wiresim::cli {
 
@@ -86,23 +87,32 @@ int DryRun(const SweepFile& sweep, long shard, long shards) {
   return 0;
 }
 
-}  // namespace
+// An error on one rank of several: rank 0 words it; every rank ends the whole job, the others
+// a moment later, so that rank 0's message comes out first.
+int FailRank(const MpiWorld& mpi, int status) {
+  if (!mpi.active()) return status;
+  if (mpi.rank > 0) std::this_thread::sleep_for(std::chrono::seconds(1));
+  AbortMpi(status);
+}
 
-int Sweep(const SweepArgs& args) {
-  long shard = 0, shards = 1;
-  if (!args.shard.empty() && !ParseShard(args.shard, &shard, &shards)) {
-    std::cerr << "wiresim: error: --shard expects I/N with 0 <= I < N, got '" << args.shard
-              << "'\n";
-    return 2;
-  }
-  const int jobs = args.jobs > 0
-                       ? args.jobs
+int SweepOnRank(const SweepArgs& args, const MpiWorld& mpi, long shard, long shards) {
+  // Under MPI each rank runs one worker thread unless told otherwise.
+  const int jobs = args.jobs > 0 ? args.jobs
+                   : mpi.active()
+                       ? 1
                        : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   try {
     const SweepFile sweep = LoadSweepFile(args.sweep);
     SweepRunner runner(sweep);
     runner.Validate();
-    if (args.dry_run) return DryRun(sweep, shard, shards);
+    if (args.dry_run) return mpi.rank == 0 ? DryRun(sweep, shard, shards) : 0;
+    if (mpi.rank > 0) {
+      std::signal(SIGINT, OnSweepSignal);
+      std::signal(SIGTERM, OnSweepSignal);
+      return ServeRank0(runner, args.output_dir, &g_sweep_interrupt)
+                 ? 0
+                 : 128 + static_cast<int>(g_sweep_interrupt);
+    }
 
     auto expected = [shard, shards](long run) { return run % shards == shard; };
     SweepOutput output(sweep, args.output_dir, expected);
@@ -124,10 +134,18 @@ int Sweep(const SweepArgs& args) {
     options.rebind = !args.recompile;
     options.interrupt = &g_sweep_interrupt;
     if (bar) options.tick = [&progress] { progress.Draw(); };
+    MpiDispatcher dispatcher(
+        mpi.size, [&](long run, RunStatus status, std::string summary, std::string message) {
+          progress.Count(status);
+          output.AddRows(run, std::move(summary), std::move(message));
+        });
+    if (mpi.active())
+      options.serve = [&dispatcher](const std::function<long()>& take) { dispatcher.Serve(take); };
     const bool complete = ExecuteRuns(runner, todo, options, [&](RunResult r) {
       progress.Count(r.status);
       output.Add(r);
     });
+    if (mpi.active()) dispatcher.Finish();
     output.Finish();
     // Diagram files a run's values named (a grid over a subsystem's file) were read too.
     WriteInputDigests(args.output_dir, sweep.path, runner.cache()->Paths());
@@ -143,11 +161,32 @@ int Sweep(const SweepArgs& args) {
                 << args.output_dir << "/summary.csv\n";
     return 0;
   } catch (const DiagramError& e) {
-    return ReportDiagramError(e);
+    return FailRank(mpi, mpi.rank == 0 ? ReportDiagramError(e) : 2);
+  } catch (const std::exception& e) {
+    if (mpi.rank == 0) std::cerr << "wiresim: error: " << e.what() << "\n";
+    return FailRank(mpi, 1);
+  }
+}
+
+}  // namespace
+
+int Sweep(const SweepArgs& args) {
+  long shard = 0, shards = 1;
+  if (!args.shard.empty() && !ParseShard(args.shard, &shard, &shards)) {
+    std::cerr << "wiresim: error: --shard expects I/N with 0 <= I < N, got '" << args.shard
+              << "'\n";
+    return 2;
+  }
+  MpiWorld mpi;
+  try {
+    mpi = StartMpi();
   } catch (const std::exception& e) {
     std::cerr << "wiresim: error: " << e.what() << "\n";
-    return 1;
+    return 2;
   }
+  const int status = SweepOnRank(args, mpi, shard, shards);
+  StopMpi();
+  return status;
 }
 
 }  // namespace wiresim::cli
