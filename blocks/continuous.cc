@@ -975,11 +975,12 @@ class TransportDelay : public Block {
     try {
       f();
     } catch (const HistoryLimitError& e) {
-      throw SimulationError(
-          ctx.time(), "block '" + name_ + "': " + e.what() + " (a TransportDelay keeps the last " +
-                          Fmt(delay_) + " s of its input of width " + std::to_string(width_) +
-                          ", sampled inside every solver step: a shorter delay, or a "
-                          "diagram the solver can take larger steps in, needs less)");
+      throw SimulationError(ctx.time(),
+                            kit::BlockLabel(name_, "TransportDelay") + ": " + e.what() +
+                                " (a TransportDelay keeps the last " + Fmt(delay_) +
+                                " s of its input of width " + std::to_string(width_) +
+                                ", sampled inside every solver step: a shorter delay, or a "
+                                "diagram the solver can take larger steps in, needs less)");
     }
   }
 

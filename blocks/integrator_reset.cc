@@ -2,13 +2,12 @@
 
 #include <cmath>
 
+#include "blocks/kit.h"
 #include "engine/diagnostics.h"
 
 namespace wiresim {
 
-namespace {
-int SignOf(double r) { return r > 0 ? 1 : (r < 0 ? -1 : 0); }
-}  // namespace
+using kit::SignOf;
 
 const std::vector<std::string>& IntegratorReset::Names() {
   static const std::vector<std::string> names = {"none", "rising", "falling", "either", "level"};

@@ -30,12 +30,6 @@ using kit::Element;
 using kit::NumberedNames;
 using kit::PropagateParamWidth;
 
-// A count of ports. Bounded like Scope's inputs: `inputs: 1e9` made a billion port names and
-// aborted on bad_alloc after 10 GB.
-int PositiveCount(const BlockParams& params, const std::string& name) {
-  return kit::Count(params, name, 1, 10000);
-}
-
 // ---------------------------------------------------------------------------------------------
 
 // Gain: a scalar or vector gain multiplies elementwise; a matrix K gives K*u.
@@ -241,7 +235,7 @@ WIRESIM_REGISTER_BLOCK(ProductInfo);
 //   inN --> |
 class Fcn : public Block {
  public:
-  explicit Fcn(const BlockParams& params) : num_inputs_(PositiveCount(params, "inputs")) {
+  explicit Fcn(const BlockParams& params) : num_inputs_(kit::Count(params, "inputs")) {
     // vars_: u1..uN, then t; `u` shares u1's storage.
     vars_.assign(static_cast<size_t>(num_inputs_) + 1, 0.0);
     std::vector<std::string> names = NumberedNames("u", num_inputs_);
@@ -542,7 +536,7 @@ WIRESIM_REGISTER_BLOCK(SaturationInfo);
 class Mux : public Block {
  public:
   explicit Mux(const BlockParams& params) {
-    for (const std::string& name : NumberedNames("in", PositiveCount(params, "inputs")))
+    for (const std::string& name : NumberedNames("in", kit::Count(params, "inputs")))
       DeclareInput(name);
     DeclareOutput("out");
   }
@@ -615,7 +609,7 @@ class Demux : public Block {
  public:
   explicit Demux(const BlockParams& params) {
     DeclareInput("in");
-    for (const std::string& name : NumberedNames("out", PositiveCount(params, "outputs")))
+    for (const std::string& name : NumberedNames("out", kit::Count(params, "outputs")))
       DeclareOutput(name);
   }
 
