@@ -35,8 +35,9 @@ std::string PortName(const FlatDiagram& d, int block, int port, bool output) {
 
 // ---- wiring checks ----
 
-// Per block and input: the edge that feeds it, or -1.
-std::vector<std::vector<int>> FeedingEdges(const FlatDiagram& d) {
+// Per block and input: the edge that feeds it, or -1. Each input fed twice is an error of its
+// own (collected); the first wire stays.
+std::vector<std::vector<int>> FeedingEdges(const FlatDiagram& d, ErrorCollector* errors) {
   std::vector<std::vector<int>> feed(d.blocks.size());
   for (size_t b = 0; b < d.blocks.size(); ++b)
     feed[b].assign(d.blocks[b].block->inputs().size(), -1);
@@ -45,18 +46,20 @@ std::vector<std::vector<int>> FeedingEdges(const FlatDiagram& d) {
     int& slot = feed[edge.dst_block][edge.dst_port];
     if (slot >= 0) {
       const FlatEdge& first = d.edges[slot];
-      throw DiagramError(
+      errors->Add(DiagramError(
           edge.loc, "input '" + PortName(d, edge.dst_block, edge.dst_port, false) +
                         "' is fed twice: by '" + PortName(d, edge.src_block, edge.src_port, true) +
                         "' here and by '" + PortName(d, first.src_block, first.src_port, true) +
-                        "' at line " + std::to_string(first.loc.line));
+                        "' at line " + std::to_string(first.loc.line)));
+      continue;
     }
     slot = static_cast<int>(e);
   }
   return feed;
 }
 
-void CheckUnconnected(FlatDiagram& d, const std::vector<std::vector<int>>& feed) {
+void CheckUnconnected(FlatDiagram& d, const std::vector<std::vector<int>>& feed,
+                      ErrorCollector* errors) {
   for (size_t b = 0; b < d.blocks.size(); ++b) {
     FlatBlock& fb = d.blocks[b];
     // A top-level Inport is the diagram's own input: it reads 0 (or linearize's input).
@@ -69,13 +72,14 @@ void CheckUnconnected(FlatDiagram& d, const std::vector<std::vector<int>>& feed)
     for (size_t i = 0; i < inputs.size(); ++i) {
       if (feed[b][i] >= 0 || inputs[i].has_default) continue;
       if (fb.role == StructuralRole::kInport) {
-        throw DiagramError(fb.parent_loc.known() ? fb.parent_loc : fb.loc,
-                           "input '" + fb.name +
-                               "' of a subsystem is not connected (give its "
-                               "Inport a 'default' to allow that)");
+        errors->Add(DiagramError(fb.parent_loc.known() ? fb.parent_loc : fb.loc,
+                                 "input '" + fb.name +
+                                     "' of a subsystem is not connected (give its "
+                                     "Inport a 'default' to allow that)"));
+        continue;
       }
-      throw DiagramError(fb.loc, "input '" + fb.name + "." + inputs[i].name + "' of block '" +
-                                     fb.name + "' (" + fb.type + ") is not connected");
+      errors->Add(DiagramError(fb.loc, "input '" + fb.name + "." + inputs[i].name + "' of block '" +
+                                           fb.name + "' (" + fb.type + ") is not connected"));
     }
   }
 }
@@ -113,18 +117,47 @@ DiagramError BlockWidthConflict(const FlatDiagram& d, const std::vector<std::vec
   return DiagramError(loc, message);
 }
 
-void PropagateWidths(FlatDiagram& d, const std::vector<std::vector<int>>& feed) {
-  const size_t n = d.blocks.size();
-  std::vector<std::vector<int>> in_w(n), out_w(n);
-  for (size_t b = 0; b < n; ++b) {
-    for (const InputPort& p : d.blocks[b].block->inputs()) in_w[b].push_back(p.width);
-    for (const OutputPort& p : d.blocks[b].block->outputs()) out_w[b].push_back(p.width);
+// The widths of every port while they are propagated, with the conflicts found so far: each
+// conflict is reported once and its block (or wire) left alone after it, so that one conflict
+// is one error and the independent others in the diagram are still found.
+class WidthSolver {
+ public:
+  WidthSolver(FlatDiagram& d, const std::vector<std::vector<int>>& feed, ErrorCollector* errors)
+      : d_(d), feed_(feed), errors_(errors), n_(d.blocks.size()), conflicted_(n_, 0) {
+    in_w_.resize(n_);
+    out_w_.resize(n_);
+    edges_of_.resize(n_);
+    for (size_t b = 0; b < n_; ++b) {
+      for (const InputPort& p : d.blocks[b].block->inputs()) in_w_[b].push_back(p.width);
+      for (const OutputPort& p : d.blocks[b].block->outputs()) out_w_[b].push_back(p.width);
+    }
+    for (size_t k = 0; k < d.edges.size(); ++k) {
+      edges_of_[d.edges[k].src_block].push_back(static_cast<int>(k));
+      edges_of_[d.edges[k].dst_block].push_back(static_cast<int>(k));
+    }
   }
+
+  // Strict propagation until nothing moves, then one bolder pass, then strict again.
+  void Solve() {
+    for (int guard = 0; guard < 100000; ++guard) {
+      Settle();
+      if (AllKnown()) break;
+      if (BlockPass(WidthContext::Stage::kPartial) || EdgePass()) continue;
+      if (BlockPass(WidthContext::Stage::kDefault) || EdgePass()) continue;
+      break;
+    }
+    EdgePass();                     // a final consistency check of every wire
+    if (!errors_->empty()) return;  // an unresolved width next to a conflict says nothing new
+    CheckResolved();
+    Store();
+  }
+
+ private:
   // One wire: a width known at one end goes to the other. Returns the block whose width it
   // set, or -1.
-  auto sync_edge = [&](const FlatEdge& e) {
-    int& a = out_w[e.src_block][e.src_port];
-    int& w = in_w[e.dst_block][e.dst_port];
+  int SyncEdge(const FlatEdge& e) {
+    int& a = out_w_[e.src_block][e.src_port];
+    int& w = in_w_[e.dst_block][e.dst_port];
     if (a != kInheritedWidth && w == kInheritedWidth) {
       w = a;
       return e.dst_block;
@@ -134,82 +167,89 @@ void PropagateWidths(FlatDiagram& d, const std::vector<std::vector<int>>& feed) 
       return e.src_block;
     }
     return -1;
-  };
-  auto edge_pass = [&]() {
+  }
+
+  void Mismatch(size_t k) {
+    if (!mismatched_edges_.insert(k).second) return;
+    const FlatEdge& e = d_.edges[k];
+    errors_->Add(
+        DiagramError(e.loc, "width mismatch: '" + PortName(d_, e.src_block, e.src_port, true) +
+                                "' has width " + std::to_string(out_w_[e.src_block][e.src_port]) +
+                                " but '" + PortName(d_, e.dst_block, e.dst_port, false) +
+                                "' takes " + std::to_string(in_w_[e.dst_block][e.dst_port])));
+  }
+
+  bool EdgePass() {
     bool changed = false;
-    for (const FlatEdge& e : d.edges) {
-      int& a = out_w[e.src_block][e.src_port];
-      int& w = in_w[e.dst_block][e.dst_port];
-      if (sync_edge(e) >= 0) {
+    for (size_t k = 0; k < d_.edges.size(); ++k) {
+      const FlatEdge& e = d_.edges[k];
+      if (SyncEdge(e) >= 0)
         changed = true;
-      } else if (a != w) {
-        throw DiagramError(e.loc, "width mismatch: '" + PortName(d, e.src_block, e.src_port, true) +
-                                      "' has width " + std::to_string(a) + " but '" +
-                                      PortName(d, e.dst_block, e.dst_port, false) + "' takes " +
-                                      std::to_string(w));
-      }
+      else if (out_w_[e.src_block][e.src_port] != in_w_[e.dst_block][e.dst_port])
+        Mismatch(k);
     }
     return changed;
-  };
-  auto block_pass = [&](WidthContext::Stage stage) {
+  }
+
+  // Lets block b infer widths; a conflict is collected and the block left out from then on.
+  bool Infer(size_t b, WidthContext::Stage stage) {
+    if (conflicted_[b]) return false;
+    WidthContext ctx(&in_w_[b], &out_w_[b], stage);
+    try {
+      d_.blocks[b].block->PropagateWidths(ctx);
+    } catch (const WidthError& e) {
+      conflicted_[b] = 1;
+      errors_->Add(BlockWidthConflict(d_, feed_, out_w_, b, e.what()));
+      return false;
+    }
+    return ctx.changed();
+  }
+
+  bool BlockPass(WidthContext::Stage stage) {
     bool changed = false;
-    for (size_t b = 0; b < n; ++b) {
+    for (size_t b = 0; b < n_; ++b) {
       if (stage == WidthContext::Stage::kDefault) {
         // Unconnected inputs with a default read a scalar unless told otherwise.
-        for (size_t i = 0; i < in_w[b].size(); ++i)
-          if (feed[b][i] < 0 && in_w[b][i] == kInheritedWidth) {
-            in_w[b][i] = 1;
+        for (size_t i = 0; i < in_w_[b].size(); ++i)
+          if (feed_[b][i] < 0 && in_w_[b][i] == kInheritedWidth) {
+            in_w_[b][i] = 1;
             changed = true;
           }
       }
-      WidthContext ctx(&in_w[b], &out_w[b], stage);
-      try {
-        d.blocks[b].block->PropagateWidths(ctx);
-      } catch (const WidthError& e) {
-        throw BlockWidthConflict(d, feed, out_w, b, e.what());
-      }
-      changed = changed || ctx.changed();
+      changed = Infer(b, stage) || changed;
     }
     return changed;
-  };
-  auto all_known = [&]() {
-    for (size_t b = 0; b < n; ++b) {
-      for (int w : in_w[b])
+  }
+
+  bool AllKnown() const {
+    for (size_t b = 0; b < n_; ++b) {
+      for (int w : in_w_[b])
         if (w == kInheritedWidth) return false;
-      for (int w : out_w[b])
+      for (int w : out_w_[b])
         if (w == kInheritedWidth) return false;
     }
     return true;
-  };
+  }
+
   // Strict propagation to a fixed point with a worklist: a block is revisited only when a wire
   // changed one of its widths. (Whole passes until nothing moved took one pass per block of a
   // chain whose wires are listed backwards: minutes for 100,000 blocks, and a wrong "cannot
   // resolve" past the pass limit.)
-  std::vector<std::vector<int>> edges_of(n);
-  for (size_t k = 0; k < d.edges.size(); ++k) {
-    edges_of[d.edges[k].src_block].push_back(static_cast<int>(k));
-    edges_of[d.edges[k].dst_block].push_back(static_cast<int>(k));
-  }
-  auto settle = [&]() {
+  void Settle() {
     std::deque<int> work;
-    std::vector<char> queued(n, 1);
-    for (size_t b = 0; b < n; ++b) work.push_back(static_cast<int>(b));
+    std::vector<char> queued(n_, 1);
+    for (size_t b = 0; b < n_; ++b) work.push_back(static_cast<int>(b));
     while (!work.empty()) {
       int b = work.front();
       work.pop_front();
       queued[b] = 0;
-      WidthContext ctx(&in_w[b], &out_w[b], WidthContext::Stage::kStrict);
-      try {
-        d.blocks[b].block->PropagateWidths(ctx);
-      } catch (const WidthError& e) {
-        throw BlockWidthConflict(d, feed, out_w, b, e.what());
-      }
-      for (int k : edges_of[b]) {
-        const FlatEdge& e = d.edges[k];
-        int other = sync_edge(e);
+      Infer(b, WidthContext::Stage::kStrict);
+      for (int k : edges_of_[b]) {
+        const FlatEdge& e = d_.edges[k];
+        int other = SyncEdge(e);
         if (other < 0) {
-          if (out_w[e.src_block][e.src_port] != in_w[e.dst_block][e.dst_port]) edge_pass();
-          continue;  // edge_pass reports the mismatch
+          if (out_w_[e.src_block][e.src_port] != in_w_[e.dst_block][e.dst_port]) Mismatch(k);
+          continue;
         }
         if (!queued[other]) {
           queued[other] = 1;
@@ -217,50 +257,57 @@ void PropagateWidths(FlatDiagram& d, const std::vector<std::vector<int>>& feed) 
         }
       }
     }
-  };
-  // Strict propagation until nothing moves, then one bolder pass, then strict again.
-  for (int guard = 0; guard < 100000; ++guard) {
-    settle();
-    if (all_known()) break;
-    if (block_pass(WidthContext::Stage::kPartial) || edge_pass()) continue;
-    if (block_pass(WidthContext::Stage::kDefault) || edge_pass()) continue;
-    break;
   }
-  edge_pass();  // a final consistency check of every wire
-  for (size_t b = 0; b < n; ++b) {
-    for (size_t j = 0; j < out_w[b].size(); ++j) {
-      if (out_w[b][j] != kInheritedWidth) continue;
-      std::string to;
-      for (const FlatEdge& e : d.edges)
-        if (e.src_block == static_cast<int>(b) && e.src_port == static_cast<int>(j))
-          to = " -> '" + PortName(d, e.dst_block, e.dst_port, false) + "'";
-      throw DiagramError(d.blocks[b].loc, "cannot resolve the width of '" +
-                                              PortName(d, b, j, true) + "'" + to +
-                                              ": nothing connected to it fixes a width");
-    }
-    for (size_t i = 0; i < in_w[b].size(); ++i) {
-      if (in_w[b][i] != kInheritedWidth) continue;
-      throw DiagramError(d.blocks[b].loc,
-                         "cannot resolve the width of '" + PortName(d, b, i, false) + "'");
+
+  void CheckResolved() const {
+    for (size_t b = 0; b < n_; ++b) {
+      for (size_t j = 0; j < out_w_[b].size(); ++j) {
+        if (out_w_[b][j] != kInheritedWidth) continue;
+        std::string to;
+        for (const FlatEdge& e : d_.edges)
+          if (e.src_block == static_cast<int>(b) && e.src_port == static_cast<int>(j))
+            to = " -> '" + PortName(d_, e.dst_block, e.dst_port, false) + "'";
+        throw DiagramError(d_.blocks[b].loc, "cannot resolve the width of '" +
+                                                 PortName(d_, b, j, true) + "'" + to +
+                                                 ": nothing connected to it fixes a width");
+      }
+      for (size_t i = 0; i < in_w_[b].size(); ++i) {
+        if (in_w_[b][i] != kInheritedWidth) continue;
+        throw DiagramError(d_.blocks[b].loc,
+                           "cannot resolve the width of '" + PortName(d_, b, i, false) + "'");
+      }
     }
   }
-  for (size_t b = 0; b < n; ++b) {
-    for (size_t i = 0; i < in_w[b].size(); ++i) {
-      if (in_w[b][i] < 1 || in_w[b][i] > 100000000)
-        throw DiagramError(d.blocks[b].loc, "input '" + PortName(d, b, i, false) + "' has width " +
-                                                std::to_string(in_w[b][i]) +
-                                                " (widths go from 1 to 1e8)");
-      d.blocks[b].block->mutable_inputs()[i].width = in_w[b][i];
-    }
-    for (size_t j = 0; j < out_w[b].size(); ++j) {
-      if (out_w[b][j] < 1 || out_w[b][j] > 100000000)
-        throw DiagramError(d.blocks[b].loc, "output '" + PortName(d, b, j, true) + "' has width " +
-                                                std::to_string(out_w[b][j]) +
-                                                " (widths go from 1 to 1e8)");
-      d.blocks[b].block->mutable_outputs()[j].width = out_w[b][j];
+
+  // Checks the range of every width and writes it into the block's ports.
+  void Store() {
+    for (size_t b = 0; b < n_; ++b) {
+      for (size_t i = 0; i < in_w_[b].size(); ++i) {
+        if (in_w_[b][i] < 1 || in_w_[b][i] > 100000000)
+          throw DiagramError(d_.blocks[b].loc, "input '" + PortName(d_, b, i, false) +
+                                                   "' has width " + std::to_string(in_w_[b][i]) +
+                                                   " (widths go from 1 to 1e8)");
+        d_.blocks[b].block->mutable_inputs()[i].width = in_w_[b][i];
+      }
+      for (size_t j = 0; j < out_w_[b].size(); ++j) {
+        if (out_w_[b][j] < 1 || out_w_[b][j] > 100000000)
+          throw DiagramError(d_.blocks[b].loc, "output '" + PortName(d_, b, j, true) +
+                                                   "' has width " + std::to_string(out_w_[b][j]) +
+                                                   " (widths go from 1 to 1e8)");
+        d_.blocks[b].block->mutable_outputs()[j].width = out_w_[b][j];
+      }
     }
   }
-}
+
+  FlatDiagram& d_;
+  const std::vector<std::vector<int>>& feed_;
+  ErrorCollector* errors_;
+  const size_t n_;
+  std::vector<std::vector<int>> in_w_, out_w_;
+  std::vector<std::vector<int>> edges_of_;  // per block, the wires at either end
+  std::vector<char> conflicted_;
+  std::set<size_t> mismatched_edges_;
+};
 
 // ---- ordering ----
 
@@ -529,9 +576,21 @@ std::unique_ptr<CompiledDiagram> CompileFlat(FlatDiagram flat) {
   auto cd = std::make_unique<CompiledDiagram>();
   cd->flat = std::move(flat);
   FlatDiagram& d = cd->flat;
-  std::vector<std::vector<int>> feed = FeedingEdges(d);
-  CheckUnconnected(d, feed);
-  PropagateWidths(d, feed);
+  // The wiring's and the widths' errors are independent of each other's (up to 20 reported);
+  // anything after them needs a diagram whose every input has one wire of a known width.
+  ErrorCollector errors;
+  std::vector<std::vector<int>> feed;
+  try {
+    feed = FeedingEdges(d, &errors);
+    CheckUnconnected(d, feed, &errors);
+    errors.ThrowIfAny();
+    WidthSolver(d, feed, &errors).Solve();
+    errors.ThrowIfAny();
+  } catch (const DiagramErrors&) {
+    throw;
+  } catch (const DiagramError& e) {
+    errors.Fatal(e);
+  }
 
   const size_t n = d.blocks.size();
   cd->info.resize(n);

@@ -40,6 +40,53 @@ DiagramError::DiagramError(SourceLoc loc, std::string message)
       loc_(std::move(loc)),
       message_(std::move(message)) {}
 
+DiagramError::DiagramError(SourceLoc loc, std::string message, const std::string& formatted)
+    : std::runtime_error(formatted), loc_(std::move(loc)), message_(std::move(message)) {}
+
 std::string DiagramError::Formatted() const { return what(); }
+
+namespace {
+
+std::string JoinErrors(const std::vector<DiagramError>& errors, bool more) {
+  if (errors.size() == 1 && !more) return errors.front().what();  // as the error alone
+  std::string text;
+  for (const DiagramError& e : errors) text += std::string(e.what()) + "\n";
+  if (more)
+    text += "more than " + std::to_string(errors.size()) + " errors; the first " +
+            std::to_string(errors.size()) + " are shown (fix them and check again)";
+  else
+    text += std::to_string(errors.size()) + " errors";
+  return text;
+}
+
+// The message without the first error's location prefix, which loc() carries.
+std::string WithoutFirstLocation(const std::vector<DiagramError>& errors, bool more) {
+  std::string text = JoinErrors(errors, more);
+  const std::string& first = errors.front().message();
+  const size_t at = text.find(first);
+  return at == std::string::npos ? text : text.substr(at);
+}
+
+}  // namespace
+
+DiagramErrors::DiagramErrors(std::vector<DiagramError> errors, bool more)
+    : DiagramError(errors.front().loc(), WithoutFirstLocation(errors, more),
+                   JoinErrors(errors, more)),
+      errors_(std::move(errors)) {}
+
+void ErrorCollector::Add(const DiagramError& e) {
+  if (errors_.size() == kMaxErrors) throw DiagramErrors(errors_, /*more=*/true);
+  errors_.push_back(e);
+}
+
+void ErrorCollector::Fatal(const DiagramError& e) const {
+  std::vector<DiagramError> all = errors_;
+  all.push_back(e);
+  throw DiagramErrors(std::move(all), false);
+}
+
+void ErrorCollector::ThrowIfAny() const {
+  if (!errors_.empty()) throw DiagramErrors(errors_, false);
+}
 
 }  // namespace wiresim

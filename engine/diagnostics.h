@@ -3,6 +3,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace wiresim {
 
@@ -30,9 +31,47 @@ class DiagramError : public std::runtime_error {
   // "file:line:col: error: message", or "error: message" without a location.
   std::string Formatted() const;
 
+ protected:
+  // For DiagramErrors: `formatted` is the whole text what() returns.
+  DiagramError(SourceLoc loc, std::string message, const std::string& formatted);
+
  private:
   SourceLoc loc_;
   std::string message_;
+};
+
+// The independent errors of one pass over a diagram, reported together as compilers do: each
+// FILE:LINE:COL: error: MESSAGE on its own line, then "N errors". loc() and the start of
+// message() are the first error's, so a caller that shows one error shows the first.
+class DiagramErrors : public DiagramError {
+ public:
+  // `more`: the pass stopped at the limit with errors left unreported.
+  DiagramErrors(std::vector<DiagramError> errors, bool more);
+  const std::vector<DiagramError>& errors() const { return errors_; }
+
+ private:
+  std::vector<DiagramError> errors_;
+};
+
+// Collects the independent errors of one pass (unknown types and parameters, bad values and
+// connections, width conflicts), up to kMaxErrors; the 21st ends the pass. An error that
+// makes what follows meaningless is thrown through Fatal() with those found before it.
+class ErrorCollector {
+ public:
+  static constexpr size_t kMaxErrors = 20;
+
+  // Records `e`; past kMaxErrors, throws the errors collected (with "more" set).
+  void Add(const DiagramError& e);
+  // The errors collected and then `e`, as one DiagramErrors (a caller that collects lets it
+  // through).
+  [[noreturn]] void Fatal(const DiagramError& e) const;
+  // Throws the errors collected, if any (one alone reads as that error).
+  void ThrowIfAny() const;
+  bool empty() const { return errors_.empty(); }
+  size_t size() const { return errors_.size(); }
+
+ private:
+  std::vector<DiagramError> errors_;
 };
 
 // A problem a block finds with one of its own parameters while it is being built. The compiler

@@ -57,7 +57,12 @@ struct LocalEntity {
   int leaf = -1;
   FilePorts ports;
   std::string type;
+  bool failed = false;  // its error is reported; connections to it are not checked
 };
+
+// Thrown by FindEntity for a connection to a block whose own error was reported: the
+// connection's errors would only repeat it.
+struct ConnectsFailedBlock {};
 
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string s;
@@ -112,7 +117,8 @@ std::string Trim(const std::string& s) {
 
 class Flattener {
  public:
-  Flattener(FlatDiagram* out, const CompileOptions& options) : out_(out), options_(options) {}
+  Flattener(FlatDiagram* out, const CompileOptions& options, ErrorCollector* errors)
+      : out_(out), options_(options), errors_(errors) {}
 
   // The top-level file is open too: a subsystem naming it is a cycle.
   void OpenRoot(const std::string& canonical) { include_stack_.push_back(canonical); }
@@ -146,7 +152,7 @@ class Flattener {
         for (BlockOverride& o : it->second) o.used = true;
         block_sets = it->second;
       }
-      LocalEntity entity = InstantiateBlock(file, entry, prefix, ws, block_sets, depth);
+      LocalEntity entity = CollectingErrors(file, entry, prefix, ws, block_sets, depth);
       if (entity.leaf < 0 && entity.type.empty()) continue;  // a partial flatten skipped it
       if (entity.leaf >= 0) {
         const FlatBlock& fb = out_->blocks[entity.leaf];
@@ -162,9 +168,39 @@ class Flattener {
           throw DiagramError(o.loc,
                              "--set: '" + file.path + "' has no block '" + prefix + name + "'");
 
-    if (!partial())
-      for (const ConnectionEntry& c : file.connections) AddConnection(c, local, prefix);
+    if (!partial()) {
+      for (const ConnectionEntry& c : file.connections) {
+        try {
+          AddConnection(c, local, prefix);
+        } catch (const ConnectsFailedBlock&) {
+        } catch (const DiagramErrors&) {
+          throw;
+        } catch (const DiagramError& e) {
+          errors_->Add(e);
+        }
+      }
+    }
     return ports;
+  }
+
+  // Every block's own errors are independent of the others': each is collected (up to 20, as
+  // compilers do) and the block is left out, with the connections that name it.
+  LocalEntity CollectingErrors(const DiagramFile& file, const BlockEntry& entry,
+                               const std::string& prefix, const Workspace& ws,
+                               const std::vector<BlockOverride>& sets, int depth) {
+    const size_t errors_before = errors_->size();
+    LocalEntity entity;
+    try {
+      entity = InstantiateBlock(file, entry, prefix, ws, sets, depth);
+    } catch (const DiagramErrors&) {
+      throw;
+    } catch (const DiagramError& e) {
+      errors_->Add(e);
+      entity.type = entry.type;
+    }
+    // A subsystem with errors inside has ports missing: connections to it would only repeat.
+    entity.failed = errors_->size() > errors_before;
+    return entity;
   }
 
   // Parses a --set argument into the overrides of the top-level file.
@@ -264,12 +300,12 @@ class Flattener {
                                const std::vector<BlockOverride>& sets, int depth) {
     // Every message names the block by its flattened name, "mid.leaf.gain", as the CSVs do.
     const std::string full_name = prefix + entry.name;
-    if (++instantiated_ > options_.max_blocks)
-      throw DiagramError(entry.loc, "block '" + full_name +
-                                        "': the diagram flattens to more than " +
-                                        std::to_string(options_.max_blocks) +
-                                        " blocks (subsystems included); is a subsystem file used "
-                                        "several times at every level of a deep nesting?");
+    if (++instantiated_ > options_.max_blocks)  // every later block would say the same
+      errors_->Fatal(
+          DiagramError(entry.loc, "block '" + full_name + "': the diagram flattens to more than " +
+                                      std::to_string(options_.max_blocks) +
+                                      " blocks (subsystems included); is a subsystem file used "
+                                      "several times at every level of a deep nesting?"));
     const BlockRegistry& registry = BlockRegistry::Global();
     const BlockTypeInfo* info = registry.Find(entry.type);
     if (info == nullptr) {
@@ -597,6 +633,7 @@ class Flattener {
       throw DiagramError(e.loc, "connection names unknown block '" + prefix + e.block + "'" +
                                     (near.empty() ? "" : "; did you mean '" + near + "'?"));
     }
+    if (it->second.failed) throw ConnectsFailedBlock{};
     return it->second;
   }
 
@@ -649,6 +686,7 @@ class Flattener {
 
   FlatDiagram* out_;
   const CompileOptions& options_;
+  ErrorCollector* errors_;
   std::vector<std::shared_ptr<const DiagramFile>> files_;
   long instantiated_ = 0;  // blocks so far, against options_.max_blocks
   std::vector<std::unique_ptr<Workspace>> workspaces_;
@@ -665,13 +703,21 @@ FlatDiagram FlattenDiagram(const std::string& path, const CompileOptions& option
   for (const ValueOverride& o : options.overrides)
     Flattener::AddOverride(o.name, o.value, o.loc, &top);
   if (options.varying != nullptr) Flattener::MarkVarying(*options.varying, &top);
-  Flattener flattener(&flat, options);
+  ErrorCollector errors;
+  Flattener flattener(&flat, options, &errors);
   if (options.varying == nullptr) {
     std::error_code ec;
     std::string canonical = std::filesystem::weakly_canonical(path, ec).string();
     flattener.OpenRoot(ec ? path : canonical);
   }
-  flattener.Instantiate(path, "", std::move(top), SourceLoc{path, 0, 0}, 0, {});
+  try {
+    flattener.Instantiate(path, "", std::move(top), SourceLoc{path, 0, 0}, 0, {});
+  } catch (const DiagramErrors&) {
+    throw;
+  } catch (const DiagramError& e) {
+    errors.Fatal(e);  // with the independent errors found before it
+  }
+  errors.ThrowIfAny();
   return flat;
 }
 
