@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "engine/evaluator.h"
+#include "engine/non_finite_signal.h"
 
 namespace wiresim {
 
@@ -77,13 +78,18 @@ Recorder::Recorder(const CompiledDiagram& cd, const std::string& dir)
   last_flush_ = std::chrono::steady_clock::now();
 }
 
-void Recorder::OpenFiles(const CompiledDiagram& cd) {
+void Recorder::CheckScopeNames(const CompiledDiagram& cd) {
   std::map<std::string, const FlatBlock*> seen;
+  for (const FlatBlock& fb : cd.flat.blocks)
+    if (fb.block->records_inputs()) CheckCaseCollision(seen, fb);
+}
+
+void Recorder::OpenFiles(const CompiledDiagram& cd) {
+  CheckScopeNames(cd);
   for (size_t b = 0; b < cd.flat.blocks.size(); ++b) {
     const FlatBlock& fb = cd.flat.blocks[b];
     const Block& block = *fb.block;
     if (!block.records_inputs()) continue;
-    CheckCaseCollision(seen, fb);
     int fd = staged_.Open(fb.name + ".csv");
     File f{static_cast<int>(b), block.record_decimation(), fd, "",
            staged_.final_path(files_.size())};
@@ -132,9 +138,10 @@ void Recorder::Record(const Evaluator& ev, double t, long grid_index, bool force
   for (File& f : files_) {
     if (!force && grid_index % f.decimation != 0) continue;
     if (t <= f.last_time) continue;  // never two rows at one instant
+    const Block& b = *ev.diagram().flat.blocks[f.block].block;
+    CheckFinite(ev, f.block, t);
     f.last_time = t;
     AppendNumber(f.buffer, t);
-    const Block& b = *ev.diagram().flat.blocks[f.block].block;
     for (size_t i = 0; i < b.inputs().size(); ++i) {
       for (double v : ev.input(f.block, static_cast<int>(i))) {
         f.buffer += ',';
@@ -144,6 +151,16 @@ void Recorder::Record(const Evaluator& ev, double t, long grid_index, bool force
     f.buffer += '\n';
     if (f.buffer.size() > (1 << 16)) WriteOut(f);
   }
+}
+
+// A NaN or an infinity is not a result: the run fails at this instant (exit 1) with the rows
+// before it kept, rather than write it into the CSV as if it were one.
+void Recorder::CheckFinite(const Evaluator& ev, int block, double t) {
+  const size_t inputs = ev.diagram().flat.blocks[block].block->inputs().size();
+  for (size_t i = 0; i < inputs; ++i)
+    for (double v : ev.input(block, static_cast<int>(i)))
+      if (!std::isfinite(v))
+        throw SimulationError(t, DescribeNonFiniteInput(ev, block, static_cast<int>(i)));
 }
 
 void Recorder::WriteOut(File& f) {

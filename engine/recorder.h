@@ -43,6 +43,9 @@ class Recorder : public RecordSink {
   void Finish();
   const std::vector<std::string>& paths() const { return paths_; }
   static std::vector<std::string> ColumnNames(const CompiledDiagram& cd, int block);
+  // Throws DiagramError for two Scopes whose names differ only in case (one file on macOS and
+  // Windows); `wiresim check` calls it too.
+  static void CheckScopeNames(const CompiledDiagram& cd);
 
  private:
   struct File {
@@ -54,6 +57,7 @@ class Recorder : public RecordSink {
     double last_time = -kInfinity;
   };
   void WriteOut(File& f);
+  static void CheckFinite(const Evaluator& ev, int block, double t);
   void OpenFiles(const CompiledDiagram& cd);
   void CloseFiles();
 

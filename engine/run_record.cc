@@ -121,6 +121,11 @@ std::string RunRecordYaml(const RunRecord& r) {
   out << YAML::EndMap;
   EmitSettings(out, r.diagram->settings());
   EmitStatistics(out, r.stats);
+  // completed (0), failed (1) or interrupted (128 + the signal's number).
+  out << YAML::Key << "status" << YAML::Value
+      << (r.exit_status == 0    ? "completed"
+          : r.exit_status > 128 ? "interrupted"
+                                : "failed");
   out << YAML::Key << "exit_status" << YAML::Value << r.exit_status;
   if (!r.failure.empty()) out << YAML::Key << "failure" << YAML::Value << r.failure;
   out << YAML::EndMap;

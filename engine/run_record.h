@@ -4,7 +4,8 @@
 //   set: the --set overrides, as given
 //   parameters: the top-level workspace as evaluated (overrides applied)
 //   simulation: every setting in force (command-line options applied)
-//   statistics: steps, RHS evaluations, events, ...; exit_status: 0, 1 (run failed)
+//   statistics: steps, RHS evaluations, events, ... up to the end, the failure or the signal
+//   status: completed, failed or interrupted; exit_status: 0, 1, or 128 + the signal
 #pragma once
 
 #include <string>
@@ -20,7 +21,7 @@ struct RunRecord {
   std::vector<std::string> sets;
   SimulationStats stats;
   int exit_status = 0;
-  std::string failure;  // the error of a failed run, empty on success
+  std::string failure;  // the error of a failed or interrupted run, empty on success
 };
 
 // The run record as YAML text.

@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -151,6 +152,16 @@ TEST(WrongAnswers, ScopeNamesEqualUpToCaseAreAnError) {
       "connections:\n  - c -> Scope.c, scope.c\n");
   EXPECT_EQ(r.exit_status, 2);
   EXPECT_NE(r.error.find("differ only in case"), std::string::npos) << r.error;
+  // `check` refuses them too (it used to pass a diagram that `run` refused).
+  std::string dir = TempDir();
+  std::string path = Write(dir, "case.yaml",
+                           "wiresim: 1\nblocks:\n  c: {type: Constant, value: 1}\n"
+                           "  Scope: {type: Scope, inputs: [c]}\n  scope: {type: Scope, inputs: "
+                           "[c]}\nconnections:\n  - c -> Scope.c, scope.c\n");
+  auto c = RunCli("check '" + path + "'");
+  EXPECT_EQ(c.exit_status, 2) << c.out;
+  EXPECT_NE(c.err.find(path + ":5:3: error: Scopes 'Scope' and 'scope'"), std::string::npos)
+      << c.err;
 }
 
 TEST(WrongAnswers, CommandLineSettingsAreCheckedLikeTheFiles) {
@@ -191,6 +202,114 @@ connections: [c -> x, x -> scope.x]
     EXPECT_DOUBLE_EQ(d.rows[i][0], 1 + 0.25 * i);
     EXPECT_NEAR(d.rows[i][1], 0.25 * i, 1e-9);  // x(1) = 0: the integral starts at start_time
   }
+}
+
+// ---- non-finite block outputs (issue 9, item 10) ----
+
+// sqrt(1 - t) is NaN from t = 1 on; a Gain passes it on to the Scope. Rows every 0.01 s.
+constexpr const char* kSqrtOfNegative = R"(wiresim: 1
+simulation: {stop_time: 2}
+blocks:
+  r: {type: Ramp}
+  f: {type: Fcn, expr: 'sqrt(1 - u)'}
+  g: {type: Gain, gain: 2}
+  scope: {type: Scope, inputs: [y]}
+connections:
+  - r -> f
+  - f -> g
+  - g -> scope.y
+)";
+
+TEST(NonFiniteOutputs, NaNFailsTheRunNamingTheBlockPortAndTimeAndKeepsTheRows) {
+  std::string dir = TempDir();
+  std::string path = Write(dir, "nan.yaml", kSqrtOfNegative);
+  auto r = RunCli("run -q '" + path + "' -o '" + dir + "/out'");
+  EXPECT_EQ(r.exit_status, 1) << r.err;
+  // The first output time past t = 1 (the ramp is exactly 1 - 0 at t = 1: sqrt(0) = 0).
+  EXPECT_NE(r.err.find("simulation failed at t = 1.01"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("block 'f' (Fcn): output 'out' is NaN"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("it reaches 'scope.y' through 'g'"), std::string::npos) << r.err;
+  testing::ScopeData d = testing::ReadCsv(dir + "/out/scope.csv");
+  ASSERT_EQ(d.rows.size(), 101u);  // t = 0, 0.01, ..., 1, all finite
+  EXPECT_DOUBLE_EQ(d.rows.back()[0], 1.0);
+  for (const auto& row : d.rows) EXPECT_TRUE(std::isfinite(row[1])) << row[0];
+  EXPECT_NEAR(d.rows[50][1], 2 * std::sqrt(0.5), 1e-12);
+}
+
+TEST(NonFiniteOutputs, DivisionByZeroInAProductFailsTheRunAtTheStep) {
+  std::string dir = TempDir();
+  std::string path = Write(dir, "div.yaml", R"(wiresim: 1
+simulation: {stop_time: 1}
+blocks:
+  one: {type: Constant, value: 1}
+  d: {type: Step, time: 0.5, before: 1, after: 0}
+  q: {type: Product, ops: '*/'}
+  scope: {type: Scope, inputs: [q]}
+connections:
+  - one -> q.in1
+  - d -> q.in2
+  - q -> scope.q
+)");
+  auto r = RunCli("run -q '" + path + "' -o '" + dir + "/out'");
+  EXPECT_EQ(r.exit_status, 1) << r.err;
+  EXPECT_NE(r.err.find("simulation failed at t = 0.5:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("block 'q' (Product): output 'out' is +inf (it reaches 'scope.q')"),
+            std::string::npos)
+      << r.err;
+  testing::ScopeData d = testing::ReadCsv(dir + "/out/scope.csv");
+  ASSERT_EQ(d.rows.size(), 50u);  // t = 0 ... 0.49
+  EXPECT_EQ(d.rows.back()[1], 1.0);
+}
+
+// ---- linearize limits (issue 9, item 9) ----
+
+std::string IntegratorOfStates(int n) {
+  std::string init;
+  for (int i = 0; i < n; ++i) init += (i ? ", 0" : "0");
+  return "wiresim: 1\nblocks:\n  u: {type: Inport}\n  x: {type: Integrator, initial: [" + init +
+         "]}\n  y: {type: Outport}\nconnections:\n  - u -> x\n  - x -> y\n";
+}
+
+TEST(LinearizeLimits, TooManyStatesAreRefusedBeforeAllocating) {
+  std::string dir = TempDir();
+  std::string path = Write(dir, "big.yaml", IntegratorOfStates(2001));
+  auto r = RunCli("linearize '" + path + "'");
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_NE(r.err.find("cannot linearize: 2001 states are too many (at most 2000"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(LinearizeLimits, TransferFunctionsOfManyStatesAreRefused) {
+  std::string dir = TempDir();
+  std::string path = Write(dir, "tf.yaml", IntegratorOfStates(61));
+  auto r = RunCli("linearize --tf '" + path + "'");
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_NE(r.err.find("--tf takes at most 60 states"), std::string::npos) << r.err;
+  // Without --tf the same diagram linearizes.
+  r = RunCli("linearize '" + path + "'");
+  EXPECT_EQ(r.exit_status, 0) << r.err;
+}
+
+TEST(LinearizeLimits, ANonDifferentiableOperatingPointNamesTheState) {
+  // x' = sqrt(x) at x = 0: the central difference takes sqrt(-h), NaN.
+  std::string dir = TempDir();
+  std::string path = Write(dir, "sqrt.yaml", R"(wiresim: 1
+blocks:
+  x: {type: Integrator}
+  f: {type: Fcn, expr: 'sqrt(u)'}
+  y: {type: Outport}
+connections:
+  - x -> f, y
+  - f -> x
+)");
+  auto r = RunCli("linearize '" + path + "'");
+  EXPECT_EQ(r.exit_status, 2) << r.err;
+  EXPECT_NE(r.err.find("A(1, 1) is not finite: the diagram is not differentiable in state 'x.x'"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -331,5 +331,61 @@ TEST(Injection, GraphEscapesEveryNameAndLabel) {
   EXPECT_EQ(statements, 3);  // two blocks, one wire
 }
 
+// ---- the record of a failed or interrupted run ----
+
+// The value of `key:` in run.yaml's text (a top-level or nested scalar), or "".
+std::string RecordValue(const std::string& yaml, const std::string& key) {
+  const std::string needle = key + ": ";
+  size_t at = yaml.find("\n" + needle);
+  if (at == std::string::npos) at = yaml.find(" " + needle);
+  if (at == std::string::npos) return "";
+  at = yaml.find(needle, at) + needle.size();
+  return yaml.substr(at, yaml.find('\n', at) - at);
+}
+
+TEST(RunRecordOfFailures, AnInterruptedRunWritesItsRecordWithItsStatistics) {
+  std::string dir = TempDir();
+  std::string out = dir + "/out";
+  Child run = Start({"run", "-q", Write(dir, "long.yaml", kLong), "-o", out});
+  ASSERT_TRUE(WaitForFile(out + "/.scope.csv.partial"));
+  ::kill(run.pid, SIGINT);
+  int status = Wait(run);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130) << ReadAll(run.err_path);
+  std::string record = ReadAll(out + "/run.yaml");
+  ASSERT_FALSE(record.empty()) << "no run.yaml for an interrupted run";
+  EXPECT_EQ(RecordValue(record, "status"), "interrupted") << record;
+  EXPECT_EQ(RecordValue(record, "exit_status"), "130") << record;
+  EXPECT_NE(RecordValue(record, "failure").find("interrupted by signal 2 at t = "),
+            std::string::npos)
+      << record;
+  EXPECT_GT(std::stol(RecordValue(record, "steps")), 0) << record;
+  EXPECT_GT(std::stod(RecordValue(record, "final_time")), 0) << record;
+}
+
+TEST(RunRecordOfFailures, AFailedRunRecordsTheStatisticsUpToTheFailure) {
+  // x' = x^2, x(0) = 1 blows up at t = 1.
+  std::string dir = TempDir();
+  std::string path = Write(dir, "blowup.yaml", R"(wiresim: 1
+simulation: {stop_time: 2}
+blocks:
+  x: {type: Integrator, initial: 1}
+  sq: {type: Fcn, expr: u^2}
+  scope: {type: Scope, inputs: [x]}
+connections:
+  - x -> sq, scope.x
+  - sq -> x
+)");
+  auto r = RunCli("run -q '" + path + "' -o '" + dir + "/out'");
+  ASSERT_EQ(r.exit_status, 1) << r.err;
+  std::string record = ReadAll(dir + "/out/run.yaml");
+  EXPECT_EQ(RecordValue(record, "status"), "failed") << record;
+  EXPECT_GT(std::stol(RecordValue(record, "steps")), 10) << record;
+  EXPECT_GT(std::stol(RecordValue(record, "rhs_evaluations")), 10) << record;
+  const double final_time = std::stod(RecordValue(record, "final_time"));
+  EXPECT_GT(final_time, 0.9) << record;
+  EXPECT_LT(final_time, 1.0) << record;
+}
+
 }  // namespace
 }  // namespace wiresim

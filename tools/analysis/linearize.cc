@@ -101,6 +101,44 @@ void AppendVector(std::ostringstream& out, const Eigen::VectorXd& v) {
   out << "]";
 }
 
+// A, B, C and D are dense, and each of the n + m columns costs two evaluations of the whole
+// diagram: bound their sizes before anything is allocated (20,000 states asked for 3.2 GB).
+void CheckLinearizationSize(const CompiledDiagram& cd, int n, int m, int p) {
+  auto refuse = [&](const std::string& what, int count) {
+    throw DiagramError(cd.settings().loc,
+                       "cannot linearize: " + std::to_string(count) + " " + what +
+                           " are too many (at most " + std::to_string(kMaxLinearizeSize) +
+                           "; A alone would take " +
+                           std::to_string(static_cast<long>(n) * n * 8 / (1 << 20)) + " MB)");
+  };
+  if (n > kMaxLinearizeSize) refuse("states", n);
+  if (m > kMaxLinearizeSize) refuse("inputs (top-level Inport elements)", m);
+  if (p > kMaxLinearizeSize) refuse("outputs (top-level Outport elements)", p);
+}
+
+// A NaN or an infinity in a matrix is an operating point where the diagram is not
+// differentiable (a division by zero, sqrt of a negative number at x = initial, u = 0): say so
+// and name the state or input whose perturbation gave it, rather than print "nan".
+void CheckFinite(const CompiledDiagram& cd, const Linearization& lin) {
+  const std::pair<const char*, const Eigen::MatrixXd*> mats[] = {
+      {"A", &lin.A}, {"B", &lin.B}, {"C", &lin.C}, {"D", &lin.D}};
+  for (const auto& [name, mat] : mats) {
+    for (int c = 0; c < mat->cols(); ++c) {
+      for (int r = 0; r < mat->rows(); ++r) {
+        if (std::isfinite((*mat)(r, c))) continue;
+        const bool by_state = name[0] == 'A' || name[0] == 'C';
+        const std::string& column = by_state ? lin.states[c] : lin.inputs[c];
+        throw DiagramError(cd.settings().loc,
+                           std::string("cannot linearize: ") + name + "(" + std::to_string(r + 1) +
+                               ", " + std::to_string(c + 1) +
+                               ") is not finite: the diagram is not differentiable in " +
+                               (by_state ? "state '" : "input '") + column +
+                               "' at the operating point (the initial state, inputs 0)");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Linearization LinearizeDiagram(CompiledDiagram& cd) {
@@ -112,6 +150,8 @@ Linearization LinearizeDiagram(CompiledDiagram& cd) {
   lin.states = cd.StateNames();
   lin.inputs = PortNames(cd, cd.root_inports, true);
   lin.outputs = PortNames(cd, cd.root_outports, false);
+  CheckLinearizationSize(cd, cd.num_states, static_cast<int>(lin.inputs.size()),
+                         static_cast<int>(lin.outputs.size()));
   OperatingPoint op(cd);
   const int n = op.nx(), m = op.nu(), p = op.ny();
   const Eigen::VectorXd x0 = op.x0();
@@ -143,6 +183,7 @@ Linearization LinearizeDiagram(CompiledDiagram& cd) {
     lin.D.col(j) = (yp - ym) / (2 * h);
   }
   // Finite-difference noise (about 1e-10 relative) in entries that are exactly zero.
+  CheckFinite(cd, lin);
   for (Eigen::MatrixXd* mat : {&lin.A, &lin.B, &lin.C, &lin.D}) {
     double scale = mat->size() ? mat->cwiseAbs().maxCoeff() : 0;
     *mat = mat->unaryExpr([scale](double v) { return std::abs(v) <= 1e-9 * scale ? 0.0 : v; });
@@ -170,6 +211,16 @@ std::string LinearizationYaml(const Linearization& lin, bool with_tf) {
   }
   out << "]\n";
   if (with_tf) {
+    // Each pair's polynomials come from characteristic polynomials of n x n matrices: O(n^3)
+    // per pair, and coefficients that mean nothing past a few dozen states.
+    const long pairs = static_cast<long>(lin.inputs.size()) * lin.outputs.size();
+    if (lin.A.rows() > kMaxTransferFunctionStates || pairs > kMaxTransferFunctionPairs)
+      throw DiagramError({}, "linearize --tf: " + std::to_string(lin.A.rows()) + " states and " +
+                                 std::to_string(pairs) +
+                                 " input-output pairs; --tf takes at most " +
+                                 std::to_string(kMaxTransferFunctionStates) + " states and " +
+                                 std::to_string(kMaxTransferFunctionPairs) +
+                                 " pairs (the state-space matrices have no such limit)");
     out << "tf:\n";
     for (int o = 0; o < lin.C.rows(); ++o) {
       for (int i = 0; i < lin.B.cols(); ++i) {

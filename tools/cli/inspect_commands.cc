@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "engine/compiler.h"
+#include "engine/recorder.h"
 #include "engine/value.h"
 #include "tools/cli/commands.h"
 
@@ -19,6 +20,7 @@ std::unique_ptr<CompiledDiagram> CompileOrReport(const std::string& diagram,
     options.sets = sets;
     auto cd = CompileDiagramFile(diagram, options);
     ValidateSettings(cd->settings(), cd->settings().loc);
+    Recorder::CheckScopeNames(*cd);  // as `run` would refuse them
     return cd;
   } catch (const DiagramError& e) {
     *status = ReportDiagramError(e);

@@ -169,6 +169,13 @@ int Run(const RunArgs& args) {
     fail_time = e.time_sec();
   } catch (const InterruptedError& e) {
     if (bar) bar->Clear();
+    // An interrupted run is recorded too, with what it did up to the signal.
+    if (auto error =
+            WriteRunRecord(args.output_dir, {cd.get(), args.sets, sim->stats(), 128 + e.signal(),
+                                             "interrupted by signal " + std::to_string(e.signal()) +
+                                                 " at t = " + FormatDouble(e.time_sec())});
+        !error.empty())
+      std::cerr << "wiresim: " << error << "\n";
     std::cerr << "wiresim: interrupted at t = " << FormatDouble(e.time_sec())
               << "; the rows reached are on disk\n";
     return 128 + e.signal();
@@ -182,6 +189,8 @@ int Run(const RunArgs& args) {
     fail_time = last_time;
   }
   if (bar) bar->Clear();
+  // A failed run's statistics are those up to the failure (Run() left them in sim->stats()).
+  if (status != 0) stats = sim->stats();
   if (auto e = WriteRunRecord(args.output_dir, {cd.get(), args.sets, stats, status, failure});
       !e.empty())
     std::cerr << "wiresim: " << e << "\n";
