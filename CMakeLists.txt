@@ -233,6 +233,21 @@ if(WIRESIM_FUZZ)
   target_link_libraries(diagram_fuzzer PRIVATE wiresim_blocks wiresim_engine)
   target_compile_definitions(diagram_fuzzer PRIVATE WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_options(diagram_fuzzer PRIVATE -fsanitize=fuzzer)
+  # The run phase too: compile, then run for a bounded amount of work (tools/fuzz/run_fuzzer.cc).
+  add_executable(run_fuzzer tools/fuzz/run_fuzzer.cc)
+  target_link_libraries(run_fuzzer PRIVATE wiresim_blocks wiresim_engine)
+  target_compile_definitions(run_fuzzer PRIVATE WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_options(run_fuzzer PRIVATE -fsanitize=fuzzer)
+endif()
+# The fuzz regression corpus, replayed through the run-phase target without libFuzzer in every
+# build with tests (tools/fuzz/corpus/: each input a crash, hang or wrong answer once found).
+if(WIRESIM_BUILD_TESTS AND NOT WIRESIM_FUZZ)
+  add_executable(fuzz_replay tools/fuzz/run_fuzzer.cc tools/fuzz/replay_main.cc)
+  target_link_libraries(fuzz_replay PRIVATE wiresim_blocks wiresim_engine)
+  target_compile_definitions(fuzz_replay PRIVATE WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  add_test(NAME Fuzz.ReplayRegressionCorpus
+           COMMAND fuzz_replay ${CMAKE_CURRENT_SOURCE_DIR}/tools/fuzz/corpus)
+  set_tests_properties(Fuzz.ReplayRegressionCorpus PROPERTIES TIMEOUT 120)
 endif()
 
 # The MPI sweep test (tests/sweep_mpi_test.cc) runs `mpirun -n 2`; it skips, saying so, when
