@@ -432,6 +432,21 @@ TEST(Hostile, LongNumericListCostGrowsLinearly) {
   }
 }
 
+// Issue 9, item 9: a 12 MB numeric table does not compile in 1.5 GB, because the YAML tree
+// holds a node per number (352 bytes each today). The compact numeric list of the YAML tree
+// (engine/yaml_tree.*, perf2's work) should bring that under 64 bytes: remove DISABLED_ when it
+// does. (Not under ASan, whose shadow memory inflates every allocation.)
+TEST(Hostile, DISABLED_CompactNumericListTakesUnder64BytesPerNumber) {
+  if (kSanitized) GTEST_SKIP() << "peak memory is not comparable under AddressSanitizer";
+  const int n = 50000;
+  ChildUsage small = RunTextMeasured(LongNumericList(n));
+  ChildUsage large = RunTextMeasured(LongNumericList(4 * n));
+  ASSERT_EQ(small.exit_status, 0) << small.err;
+  ASSERT_EQ(large.exit_status, 0) << large.err;
+  const double bytes_per_number = (large.peak_kb - small.peak_kb) * 1024.0 / (3.0 * n);
+  EXPECT_LT(bytes_per_number, 64) << small.peak_kb << " KB and " << large.peak_kb << " KB";
+}
+
 TEST(Hostile, NestingTenThousandDeepIsAnError) {
   std::string seq = "wiresim: 1\nblocks:\n  c: {type: Constant, value: " + std::string(10000, '[') +
                     "1" + std::string(10000, ']') + "}\n";
