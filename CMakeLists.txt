@@ -18,19 +18,20 @@ if(WIRESIM_TSAN)
   add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
   add_link_options(-fsanitize=thread)
 endif()
-if(WIRESIM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+if(WIRESIM_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "WIRESIM_FUZZ needs clang (CXX=clang++-14)")
+endif()
+# The fuzzer's libraries are checked by ASan and UBSan too, so WIRESIM_FUZZ implies them; one
+# build may hold both the sanitized test suite and the fuzzer (tools/test.sh builds it so).
+if(WIRESIM_SANITIZE OR WIRESIM_FUZZ)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(WIRESIM_FUZZ)
-  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-    message(FATAL_ERROR "WIRESIM_FUZZ needs clang (CXX=clang++-14)")
-  endif()
-  # Every library is instrumented for coverage and checked by ASan and UBSan; the fuzz target
-  # itself links libFuzzer's main (below).
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-                      -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  # Every library is instrumented for coverage; the fuzz target itself links libFuzzer's main
+  # (below), the tests do not.
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -106,7 +107,11 @@ target_link_libraries(wiresim PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(wiresim PRIVATE WIRESIM_VERSION="${PROJECT_VERSION}")
 # MPI, optional: `mpirun -n K wiresim sweep` (tools/cli/sweep_mpi.cc) when CMake finds an MPI
 # (Debian's libopenmpi-dev); without it the sweep runs on one machine (threads, --shard).
-find_package(MPI COMPONENTS C QUIET)
+# Not in the sanitizer builds: Debian's OpenMPI is uninstrumented and keeps allocations to the
+# end (LeakSanitizer would fail every mpirun test on them); MPI is tested in the Release build.
+if(NOT WIRESIM_SANITIZE AND NOT WIRESIM_FUZZ AND NOT WIRESIM_TSAN)
+  find_package(MPI COMPONENTS C QUIET)
+endif()
 if(MPI_C_FOUND)
   target_link_libraries(wiresim PRIVATE MPI::MPI_C)
   # The C API only: mpi.h would otherwise pull in the C++ bindings (libmpi_cxx).

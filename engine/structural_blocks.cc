@@ -59,11 +59,21 @@ BlockTypeInfo SubsystemInfo() {
       "those blocks. Its own parameters are defaults; the `parameters` mapping overrides them, "
       "each value evaluated in the parent's workspace. `file` is relative to the file naming it.";
   info.params = {
-      {"file", ParamKind::kText, "", true, "", "the subsystem's diagram file", false},
-      {"parameters", ParamKind::kMapping, "", false, "",
-       "overrides of the subsystem's parameters, evaluated in the parent's workspace", false}};
-  info.inputs = {{"<Inport names>", "as the Inport", "as inside", "one per Inport block"}};
-  info.outputs = {{"<Outport names>", "as the Outport", "", "one per Outport block"}};
+      {.name = "file",
+       .kind = ParamKind::kText,
+       .required = true,
+       .description = "the subsystem's diagram file"},
+      {.name = "parameters",
+       .kind = ParamKind::kMapping,
+       .description = "overrides of the subsystem's parameters, evaluated in the parent's "
+                      "workspace"}};
+  info.inputs = {{.name = "<Inport names>",
+                  .width = "as the Inport",
+                  .feedthrough = "as inside",
+                  .description = "one per Inport block"}};
+  info.outputs = {{.name = "<Outport names>",
+                   .width = "as the Outport",
+                   .description = "one per Outport block"}};
   info.structural = true;
   return info;
 }
@@ -77,12 +87,14 @@ BlockTypeInfo InportInfo() {
       "input of `wiresim linearize`). With `default`, a subsystem input may be left "
       "unconnected and reads that value.";
   info.params = {
-      {"width", ParamKind::kInteger, "", false, "", "port width (inherited when left out)", false},
-      {"default", ParamKind::kScalar, "", false, "",
-       "value read when the subsystem input is left unconnected (unconnected is an error "
-       "without it)",
-       false}};
-  info.outputs = {{"out", "width", "", "the subsystem input's value"}};
+      {.name = "width",
+       .kind = ParamKind::kInteger,
+       .description = "port width (inherited when left out)"},
+      {.name = "default",
+       .kind = ParamKind::kScalar,
+       .description = "value read when the subsystem input is left unconnected (unconnected is "
+                      "an error without it)"}};
+  info.outputs = {{.name = "out", .width = "width", .description = "the subsystem input's value"}};
   info.structural = true;
   info.factory = [](const BlockParams& p) { return std::make_unique<InportBlock>(p); };
   return info;
@@ -93,7 +105,10 @@ BlockTypeInfo OutportInfo() {
   info.name = kOutportType;
   info.family = "Structure";
   info.description = "The subsystem's output of the same name.";
-  info.inputs = {{"in", "inherited", "yes", "the value the subsystem outputs"}};
+  info.inputs = {{.name = "in",
+                  .width = "inherited",
+                  .feedthrough = "yes",
+                  .description = "the value the subsystem outputs"}};
   info.structural = true;
   info.factory = [](const BlockParams& p) { return std::make_unique<OutportBlock>(p); };
   return info;

@@ -138,11 +138,26 @@ INSTANTIATE_TEST_SUITE_P(Solvers, BlowUp, ::testing::Values("bdf", "adams", "rk4
 struct Spawned {
   int status = 0;
   std::string err;
+  double cpu_after_signal = 0;  // CPU seconds the child used between the signal and its exit
 };
 
-// Starts `wiresim args...`, sends `sig` after `delay`, and waits for it.
-Spawned RunAndSignal(const std::vector<std::string>& args, int sig,
-                     std::chrono::milliseconds delay) {
+// The CPU seconds process `pid` has used so far (utime + stime of /proc/PID/stat), or -1.
+double CpuSeconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind(')') == std::string::npos) return -1;
+  std::istringstream fields(line.substr(line.rfind(')') + 2));
+  std::string field;
+  for (int i = 3; i <= 13; ++i) fields >> field;  // state ... cmajflt: fields 3 to 13
+  long utime = 0, stime = 0;
+  fields >> utime >> stime;
+  return static_cast<double>(utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+// Starts `wiresim args...`, sends `sig` once the child has used `cpu` of CPU time (so that it is
+// well into its run however loaded the machine, and however slow a sanitizer makes its start),
+// and waits for it.
+Spawned RunAndSignal(const std::vector<std::string>& args, int sig, std::chrono::milliseconds cpu) {
   std::string dir = TempDir();
   std::string err_path = dir + "/stderr";
   pid_t pid = fork();
@@ -158,11 +173,18 @@ Spawned RunAndSignal(const std::vector<std::string>& args, int sig,
     ::execv(WIRESIM_BINARY, argv.data());
     ::_exit(127);
   }
-  std::this_thread::sleep_for(delay);
+  const double wanted = std::chrono::duration<double>(cpu).count();
+  for (int i = 0; i < 6000 && CpuSeconds(pid) < wanted; ++i)  // at most 60 s of waiting
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const double cpu_at_signal = CpuSeconds(pid);
   ::kill(pid, sig);
   Spawned s;
   int status = 0;
-  ::waitpid(pid, &status, 0);
+  struct rusage usage {};
+  ::wait4(pid, &status, 0, &usage);
+  s.cpu_after_signal = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                       1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) -
+                       cpu_at_signal;
   s.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   s.err = ReadAll(err_path);
   return s;
@@ -174,13 +196,12 @@ TEST_P(Interrupt, LongRunStopsWithCompleteRowsAndExit128PlusSignal) {
   const int sig = GetParam();
   std::string dir = TempDir();
   std::string path = Write(dir, "long.yaml", kLong);
-  auto start = std::chrono::steady_clock::now();
   Spawned s =
       RunAndSignal({"run", "-q", path, "-o", dir + "/out"}, sig, std::chrono::milliseconds(500));
-  double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(s.status, 128 + sig) << s.err;
   EXPECT_NE(s.err.find("interrupted at t = "), std::string::npos) << s.err;
-  EXPECT_LT(seconds, 10) << "the run did not stop promptly";
+  // Work, not seconds: the run would go on for minutes; stopping takes a few milliseconds of CPU.
+  EXPECT_LT(s.cpu_after_signal, 2.0) << "the run did not stop promptly";
   size_t rows = ExpectCompleteRows(dir + "/out/scope.csv");
   EXPECT_GT(rows, 10u);  // it had run for a while
   EXPECT_LT(LastTime(dir + "/out/scope.csv"), 1e6);

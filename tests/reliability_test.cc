@@ -246,7 +246,15 @@ TEST(Stdout, VersionIsTheProjectVersion) {
   EXPECT_EQ(r.out, "wiresim " + version + "\n");
 }
 
-#if !defined(__SANITIZE_ADDRESS__)
+// GCC says __SANITIZE_ADDRESS__; clang (the sanitizer legs of tools/test.sh) says __has_feature.
+#if defined(__SANITIZE_ADDRESS__)
+#define WIRESIM_TEST_UNDER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define WIRESIM_TEST_UNDER_ASAN 1
+#endif
+#endif
+#if !defined(WIRESIM_TEST_UNDER_ASAN)
 TEST(Exceptions, OutOfMemoryInCheckIsAMessageNotAnAbort) {
   // A 300,000-number table under a 40 MB address-space limit: a std::bad_alloc somewhere in
   // the loader. Before, check, graph and linearize aborted (SIGABRT, exit 134).

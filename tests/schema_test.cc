@@ -91,15 +91,19 @@ class ModeSink : public Block {
 };
 
 BlockTypeInfo ModeSinkInfo() {
-  ParamSpec mode{"mode", ParamKind::kText, "\"fast\"", false, "", "how", false};
-  mode.choices = {"fast", "slow"};
-  return {"SchemaTestModeSink",
-          "Test",
-          "A sink with a mode, for the schema test.",
-          {mode},
-          {{"in", "inherited", "yes", "ignored"}},
-          {},
-          [](const BlockParams& p) { return std::make_unique<ModeSink>(p); }};
+  return {.name = "SchemaTestModeSink",
+          .family = "Test",
+          .description = "A sink with a mode, for the schema test.",
+          .params = {{.name = "mode",
+                      .kind = ParamKind::kText,
+                      .default_value = "\"fast\"",
+                      .description = "how",
+                      .choices = {"fast", "slow"}}},
+          .inputs = {{.name = "in",
+                      .width = "inherited",
+                      .feedthrough = "yes",
+                      .description = "ignored"}},
+          .factory = [](const BlockParams& p) { return std::make_unique<ModeSink>(p); }};
 }
 WIRESIM_REGISTER_BLOCK(ModeSinkInfo);
 
