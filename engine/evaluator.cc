@@ -38,6 +38,56 @@ Evaluator::Evaluator(CompiledDiagram& cd) : cd_(cd) {
     if (block.keeps_history()) history_blocks_.push_back(static_cast<int>(b));
   }
   loop_work_.resize(cd.loops.size());
+  BuildSchedule();
+}
+
+// The flat schedule of the minor evaluations, which the solver calls many times per step:
+// contiguous (block, context) pairs, without the constant blocks (computed once, at the start)
+// and the blocks without outputs (Scopes, Terminators: they compute nothing). The right-hand
+// side runs only the part the derivatives read.
+void Evaluator::BuildSchedule() {
+  const std::vector<char> upstream = BlocksUpstreamOfStates();
+  minor_calls_.clear();
+  derivative_path_.clear();
+  for (const ScheduleItem& item : cd_.schedule) {
+    if (item.loop >= 0) {
+      minor_calls_.push_back({nullptr, nullptr, item.loop});
+      derivative_path_.push_back(minor_calls_.back());
+      continue;
+    }
+    const int b = item.block;
+    Block* block = cd_.flat.blocks[b].block.get();
+    if (cd_.info[b].resolved.kind == SampleTime::Kind::kConstant || block->outputs().empty())
+      continue;
+    minor_calls_.push_back({block, &contexts_[b], -1});
+    if (upstream[b]) derivative_path_.push_back(minor_calls_.back());
+  }
+  derivative_calls_.clear();
+  for (int b : derivative_blocks_)
+    derivative_calls_.push_back({cd_.flat.blocks[b].block.get(), &contexts_[b], -1});
+}
+
+// Blocks whose outputs the derivatives may read, directly or through other blocks: every
+// block with states, every block of an algebraic loop (always solved, so that its warm start
+// does not depend on which evaluation ran last), and everything feeding them through any input.
+std::vector<char> Evaluator::BlocksUpstreamOfStates() const {
+  std::vector<char> marked(cd_.flat.blocks.size(), 0);
+  std::vector<int> pending = derivative_blocks_;
+  for (const AlgebraicLoop& loop : cd_.loops)
+    pending.insert(pending.end(), loop.order.begin(), loop.order.end());
+  for (int b : pending) marked[b] = 1;
+  while (!pending.empty()) {
+    const int b = pending.back();
+    pending.pop_back();
+    for (int s : cd_.info[b].input_signals) {
+      if (s < 0) continue;
+      const int src = cd_.signals[s].block;
+      if (marked[src]) continue;
+      marked[src] = 1;
+      pending.push_back(src);
+    }
+  }
+  return marked;
 }
 
 // The aliasing rule: a block never reads a buffer it is writing. A direct-feedthrough input fed
@@ -76,6 +126,7 @@ void Evaluator::Start(double t0, std::vector<double>& x) {
   run_.x_mutable = x.data();
   run_.stop_requested = false;
   std::fill(run_.rate_hit.begin(), run_.rate_hit.end(), 0);
+  BuildSchedule();  // the block instances of this run
   for (size_t b = 0; b < contexts_.size(); ++b) cd_.flat.blocks[b].block->Start(contexts_[b]);
   run_.x_mutable = nullptr;
   for (LoopWork& w : loop_work_) w.have_jacobian = false;
@@ -90,28 +141,34 @@ void Evaluator::Start(double t0, std::vector<double>& x) {
   }
 }
 
+bool Evaluator::UpdateModesOf(int b, Block& block) {
+  if (!block.UpdateModes(contexts_[b])) return false;
+  if (keep_mode_changes_ && (mode_changes_.empty() || mode_changes_.back() != b))
+    mode_changes_.push_back(b);
+  return true;
+}
+
 void Evaluator::EvaluateBlock(int b, bool major, bool* modes_changed) {
   Block& block = *cd_.flat.blocks[b].block;
-  if (major && block.UpdateModes(contexts_[b])) {
-    *modes_changed = true;
-    if (keep_mode_changes_ && (mode_changes_.empty() || mode_changes_.back() != b))
-      mode_changes_.push_back(b);
-  }
+  if (major && UpdateModesOf(b, block)) *modes_changed = true;
   block.CalcOutputs(contexts_[b]);
 }
 
-void Evaluator::CalcOutputs() {
+void Evaluator::RunMinor(const std::vector<Call>& calls) {
   run_.major = false;
   bool ignored = false;
-  for (const ScheduleItem& item : cd_.schedule) {
-    if (item.block >= 0) {
-      if (cd_.info[item.block].resolved.kind == SampleTime::Kind::kConstant) continue;
-      cd_.flat.blocks[item.block].block->CalcOutputs(contexts_[item.block]);
+  for (const Call& call : calls) {
+    if (call.block != nullptr) {
+      call.block->CalcOutputs(*call.ctx);
     } else {
-      SolveLoop(item.loop, false, &ignored);
+      SolveLoop(call.loop, false, &ignored);
     }
   }
 }
+
+void Evaluator::CalcOutputs() { RunMinor(minor_calls_); }
+
+void Evaluator::CalcOutputsForDerivatives() { RunMinor(derivative_path_); }
 
 bool Evaluator::CalcOutputsMajor() {
   // First every output at this point, so that a mode reading a non-feedthrough input (one fed
@@ -119,13 +176,26 @@ bool Evaluator::CalcOutputsMajor() {
   CalcOutputs();
   run_.major = true;
   bool changed = false;
+  // Then modes in order. A block's outputs are computed again only where they may differ from
+  // the pass above: its own mode changed, or a block before it was computed again (its inputs
+  // may have moved), or it is discrete or at an event (where outputs follow the hit or the
+  // event, not only the inputs). Until then the pass above already holds the same values.
+  bool recompute = run_.event;
   for (const ScheduleItem& item : cd_.schedule) {
-    if (item.block >= 0) {
-      if (cd_.info[item.block].resolved.kind == SampleTime::Kind::kConstant) continue;
-      EvaluateBlock(item.block, true, &changed);
-    } else {
+    if (item.loop >= 0) {
       SolveLoop(item.loop, true, &changed);
+      recompute = true;
+      continue;
     }
+    const int b = item.block;
+    const CompiledBlock& info = cd_.info[b];
+    if (info.resolved.kind == SampleTime::Kind::kConstant) continue;
+    Block& block = *cd_.flat.blocks[b].block;
+    const bool own = UpdateModesOf(b, block);
+    changed = changed || own;
+    if (!(own || recompute || info.rate_index >= 0)) continue;
+    block.CalcOutputs(contexts_[b]);
+    recompute = true;
   }
   run_.major = false;
   return changed;
@@ -133,7 +203,7 @@ bool Evaluator::CalcOutputsMajor() {
 
 void Evaluator::CalcDerivatives(double* xdot) {
   run_.xdot = xdot;
-  for (int b : derivative_blocks_) cd_.flat.blocks[b].block->CalcDerivatives(contexts_[b]);
+  for (const Call& call : derivative_calls_) call.block->CalcDerivatives(*call.ctx);
 }
 
 void Evaluator::CalcZeroCrossings(double* g) {

@@ -26,6 +26,10 @@ class Evaluator {
 
   // All non-constant outputs at run().time with states run().x (a minor evaluation: modes frozen).
   void CalcOutputs();
+  // The same, restricted to what the derivatives read: the blocks upstream of a block with
+  // states (and every algebraic loop). The solver's right-hand side calls this; the other
+  // signals keep their last values, which nothing reads before the next CalcOutputs.
+  void CalcOutputsForDerivatives();
   // A major evaluation: each block's modes follow its inputs just before its outputs are
   // computed. Returns true when any mode changed.
   bool CalcOutputsMajor();
@@ -65,7 +69,19 @@ class Evaluator {
   long loop_iterations() const { return loop_iterations_; }
 
  private:
+  // One entry of the flat schedule: a block's call, or a whole algebraic loop (block null).
+  // Built from the compiled diagram at construction and again at every Start, so that a block
+  // instance swapped between runs (parameter re-binding) is the one called.
+  struct Call {
+    Block* block;
+    Context* ctx;
+    int loop;
+  };
+  void BuildSchedule();
+  std::vector<char> BlocksUpstreamOfStates() const;
+  void RunMinor(const std::vector<Call>& calls);
   void EvaluateBlock(int b, bool major, bool* modes_changed);
+  bool UpdateModesOf(int b, Block& block);  // true when a mode changed (and noted for the log)
   // The aliasing rule (evaluator.cc): self-fed feedthrough inputs read a copy.
   struct SelfFedCopy {
     int input;  // the block's input index
@@ -98,6 +114,9 @@ class Evaluator {
   std::vector<double> self_fed_values_;
   std::vector<LoopWork> loop_work_;
   std::vector<int> derivative_blocks_, zc_blocks_, discrete_blocks_, history_blocks_;
+  std::vector<Call> minor_calls_;       // every non-constant output, in order
+  std::vector<Call> derivative_path_;   // the part of minor_calls_ the derivatives read
+  std::vector<Call> derivative_calls_;  // CalcDerivatives of the blocks with states
   long loop_iterations_ = 0;
   bool keep_mode_changes_ = false;
   std::vector<int> mode_changes_;

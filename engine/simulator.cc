@@ -597,7 +597,10 @@ class Simulator::Impl {
   }
 
   void Derivatives(double t, const double* x, double* xdot) {
-    EvaluateMinor(t, x);
+    RunState& run = ev_.run();
+    run.time = t;
+    run.x = x;
+    ev_.CalcOutputsForDerivatives();  // only what the derivatives read
     xdot[n_ - 1] = 0;  // the dummy state, when there is one
     ev_.CalcDerivatives(xdot);
     for (int i = 0; i < cd_.num_states; ++i)
