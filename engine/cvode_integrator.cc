@@ -20,8 +20,8 @@ void Check(int flag, const char* what) {
 }  // namespace
 
 CvodeIntegrator::CvodeIntegrator(int num_states, int num_roots, const SimulationSettings& s,
-                                 RhsFunction f, RootFunction g)
-    : n_(num_states), nroots_(num_roots), f_(std::move(f)), g_(std::move(g)) {
+                                 RhsFunction f, void* f_user, RootFunction g)
+    : n_(num_states), nroots_(num_roots), f_(f), f_user_(f_user), g_(std::move(g)) {
   MakeLinearSolver(s);
   mem_ = CVodeCreate(s.solver == SolverKind::kAdams ? CV_ADAMS : CV_BDF, ctx_);
   if (!y_ || !tmp_ || !a_ || !ls_ || !mem_) throw std::runtime_error("CVODE: out of memory");
@@ -162,7 +162,7 @@ void CvodeIntegrator::ErrorHandler(int error_code, const char* /*module*/, const
 
 int CvodeIntegrator::RhsTrampoline(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* self = static_cast<CvodeIntegrator*>(user);
-  return self->f_(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
+  return self->f_(self->f_user_, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
 }
 
 int CvodeIntegrator::RootTrampoline(sunrealtype t, N_Vector y, sunrealtype* gout, void* user) {

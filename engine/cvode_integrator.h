@@ -17,12 +17,14 @@ namespace wiresim {
 
 class CvodeIntegrator {
  public:
-  // f(t, x, xdot) and g(t, x, gout) return 0 on success, <0 on an unrecoverable failure.
-  using RhsFunction = std::function<int(double, const double*, double*)>;
+  // f(user, t, x, xdot) and g(t, x, gout) return 0 on success, >0 on a recoverable failure
+  // (CVODE retries with a smaller step), <0 on an unrecoverable one. The right-hand side is a
+  // plain function pointer: CVODE calls it in its innermost loop.
+  using RhsFunction = int (*)(void* user, double t, const double* x, double* xdot);
   using RootFunction = std::function<int(double, const double*, double*)>;
 
   CvodeIntegrator(int num_states, int num_roots, const SimulationSettings& s, RhsFunction f,
-                  RootFunction g);
+                  void* f_user, RootFunction g);
   ~CvodeIntegrator();
   CvodeIntegrator(const CvodeIntegrator&) = delete;
   CvodeIntegrator& operator=(const CvodeIntegrator&) = delete;
@@ -59,6 +61,7 @@ class CvodeIntegrator {
 
   int n_, nroots_;
   RhsFunction f_;
+  void* f_user_;
   RootFunction g_;
   SUNContext ctx_ = nullptr;
   N_Vector y_ = nullptr;

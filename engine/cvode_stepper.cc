@@ -14,23 +14,22 @@ SimulationSettings CvodeStepper::WithMaxStep(SimulationSettings s, double max_st
 
 CvodeStepper::CvodeStepper(const SimulationSettings& s, int num_states, double max_step, Rhs rhs)
     : rhs_(std::move(rhs)),
-      cvode_(
-          num_states, 0, WithMaxStep(s, max_step),
-          // Exceptions must not cross CVODE's C frames: keep the first, report failure.
-          [this](double t, const double* x, double* xdot) {
-            try {
-              rhs_(t, x, xdot);
-              return 0;
-            } catch (const NonFiniteDerivative&) {
-              if (!non_finite_) non_finite_ = std::current_exception();
-              segment_non_finite_ = std::current_exception();
-              return 1;  // recoverable: CVODE retries with a smaller step
-            } catch (...) {
-              if (!callback_error_) callback_error_ = std::current_exception();
-              return -1;
-            }
-          },
-          nullptr) {}
+      cvode_(num_states, 0, WithMaxStep(s, max_step), &CvodeStepper::GuardedRhs, this, nullptr) {}
+
+int CvodeStepper::GuardedRhs(void* self, double t, const double* x, double* xdot) {
+  auto* stepper = static_cast<CvodeStepper*>(self);
+  try {
+    stepper->rhs_(t, x, xdot);
+    return 0;
+  } catch (const NonFiniteDerivative&) {
+    if (!stepper->non_finite_) stepper->non_finite_ = std::current_exception();
+    stepper->segment_non_finite_ = std::current_exception();
+    return 1;  // recoverable: CVODE retries with a smaller step
+  } catch (...) {
+    if (!stepper->callback_error_) stepper->callback_error_ = std::current_exception();
+    return -1;
+  }
+}
 
 void CvodeStepper::Reset(double t, const double* x) {
   cvode_.Reset(t, x);

@@ -31,6 +31,9 @@ class CvodeStepper : public Stepper {
 
  private:
   static SimulationSettings WithMaxStep(SimulationSettings s, double max_step);
+  // The right-hand side as CVODE calls it. Exceptions must not cross CVODE's C frames: this is
+  // the one place they are caught, the first kept and rethrown from Step().
+  static int GuardedRhs(void* self, double t, const double* x, double* xdot);
   void RethrowCallbackError();
   static std::string Advice(int flag);
 
