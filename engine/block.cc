@@ -34,7 +34,6 @@ std::string SampleTime::ToString() const {
   return "?";
 }
 
-double Context::time() const { return run_->time; }
 bool Context::is_major_step() const { return run_->major; }
 bool Context::is_event() const { return run_->event; }
 void Context::ReportEvent(const std::string& event, const std::string& detail) const {
@@ -44,18 +43,10 @@ double Context::rel_tol() const { return run_->rel_tol; }
 double Context::abs_tol() const { return run_->abs_tol; }
 bool Context::is_sample_hit() const { return rate_index_ >= 0 && run_->rate_hit[rate_index_] != 0; }
 
-std::span<const double> Context::state() const {
-  return {run_->x + state_offset_, static_cast<size_t>(num_states_)};
-}
-
 std::span<double> Context::mutable_state() const {
   if (run_->x_mutable == nullptr)
     throw std::logic_error("block states may be written only in Start and event handlers");
   return {run_->x_mutable + state_offset_, static_cast<size_t>(num_states_)};
-}
-
-std::span<double> Context::derivatives() const {
-  return {run_->xdot + state_offset_, static_cast<size_t>(num_states_)};
 }
 
 void Context::RequestStop(bool failure, const std::string& message) const {

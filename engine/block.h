@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "engine/diagnostics.h"
+#include "engine/run_state.h"
 
 namespace wiresim {
 
@@ -77,12 +78,10 @@ struct OutputPort {
   int width = kInheritedWidth;
 };
 
-struct RunState;  // engine-owned: time, state vector, flags (engine/run_state.h)
-
 // A block's view of the run, handed to every run-time call.
 class Context {
  public:
-  double time() const;
+  double time() const { return run_->time; }
   // True at major steps (step completions and events); false while the solver evaluates.
   bool is_major_step() const;
   // True in the major pass at an event (a time event, a located zero crossing, the start),
@@ -99,13 +98,17 @@ class Context {
     return {outputs_[j], static_cast<size_t>(out_widths_[j])};
   }
 
-  // This block's continuous states.
-  std::span<const double> state() const;
+  // This block's continuous states (inline: blocks read them in every evaluation).
+  std::span<const double> state() const {
+    return {run_->x + state_offset_, static_cast<size_t>(num_states_)};
+  }
   // Writable states: only in Start() and HandleZeroCrossing() (the engine re-initialises the
   // solver afterwards). Elsewhere this throws std::logic_error.
   std::span<double> mutable_state() const;
   // In CalcDerivatives: where the derivatives go.
-  std::span<double> derivatives() const;
+  std::span<double> derivatives() const {
+    return {run_->xdot + state_offset_, static_cast<size_t>(num_states_)};
+  }
 
   // The variable-step solvers' tolerances (a history kept to the accuracy of the integration).
   double rel_tol() const;
@@ -241,7 +244,6 @@ class Block {
   void DeclareMaxStep(double max_step_sec) { max_step_sec_ = max_step_sec; }
   // The engine calls SampleHistory inside every step (a delay line).
   void DeclareHistory() { keeps_history_ = true; }
-
 
  private:
   std::vector<InputPort> inputs_;
