@@ -1,7 +1,9 @@
 // Engine overhead: closed loops run through the engine against the same loops written by hand
 // on CVODE (bench/hand_loops.cc), with identical CVODE settings (BDF, dense linear solver,
-// rel_tol 1e-6, abs_tol 1e-8, one-step mode to the stop time, the state interpolated at every
-// point of a 0.01 s output grid and the loop's output computed there).
+// rel_tol 1e-6, abs_tol 1e-8, the step bounded by (stop - start)/50 as the engine's default
+// max_step auto bounds it, one-step mode to the stop time, the state interpolated at every
+// point of a 0.01 s output grid and the loop's output computed there). The bench prints both
+// sides' steps and right-hand-side evaluations, which must agree.
 //
 //   pid4       a 4-state linear plant under one PID, 10 s
 //   twbmr_pid  the TWBMR under the two PIDs of bench/twbmr_pid_loop.yaml, 5 s

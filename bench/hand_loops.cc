@@ -70,6 +70,8 @@ int TwbmrRhs(sunrealtype, N_Vector y, N_Vector ydot, void*) {
 }
 
 // One run: BDF, dense, one step at a time; `at_grid(t, state)` at each point of the grid.
+// The step is bounded by (stop - start)/50 as the engine's default `max_step: auto` bounds it,
+// so that both sides take the same steps with the same CVODE settings.
 template <class AtGrid>
 HandRun Run(CVRhsFn rhs, int n, double stop, double interval, AtGrid at_grid) {
   SUNContext ctx;
@@ -83,6 +85,7 @@ HandRun Run(CVRhsFn rhs, int n, double stop, double interval, AtGrid at_grid) {
   CVodeSStolerances(mem, 1e-6, 1e-8);
   CVodeSetLinearSolver(mem, ls, a);
   CVodeSetMaxNumSteps(mem, 100000);
+  CVodeSetMaxStep(mem, stop / 50);
   at_grid(0.0, N_VGetArrayPointer(y));
   const long points = std::lround(stop / interval);
   double t = 0;
