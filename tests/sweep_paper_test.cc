@@ -66,7 +66,9 @@ TEST_P(PaperStudyAgainstSingleRuns, MetricsEqualThoseOfTheSingleRunsCsv) {
       const std::optional<double> single =
           ComputeMetric(m.function, csv.Column("time"), csv.Column(m.column), args);
       ASSERT_EQ(single.has_value(), r.metrics[k].has_value()) << "run " << i << " " << m.name;
-      if (single) EXPECT_EQ(FormatDouble(*single), FormatDouble(*r.metrics[k])) << m.name;
+      if (single) {
+        EXPECT_EQ(FormatDouble(*single), FormatDouble(*r.metrics[k])) << m.name;
+      }
     }
     EXPECT_EQ(FormatDouble(testing::ReadCsv(out + "/scope.csv").Column("time").back()),
               FormatDouble(r.end_time));
