@@ -230,6 +230,9 @@ if(WIRESIM_BUILD_BENCH)
     target_compile_definitions(sweep_run_bench PRIVATE
                                WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endif()
+  # Compile time, memory and evaluation cost per block from 100 to 100,000 blocks.
+  add_executable(scale_bench bench/scale_bench.cc)
+  target_link_libraries(scale_bench PRIVATE wiresim_blocks wiresim_engine)
 endif()
 
 if(WIRESIM_FUZZ)

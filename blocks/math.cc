@@ -147,6 +147,13 @@ class Sum : public Block {
 
   void CalcOutputs(Context& ctx) override {
     std::span<double> y = ctx.output(0);
+    if (y.size() == 1) {  // scalars: the same sums, without a broadcast test per element
+      double sum = 0;
+      for (size_t j = 0; j < sign_.size(); ++j)
+        sum += sign_[j] * ctx.input_scalar(static_cast<int>(j));
+      y[0] = sum;
+      return;
+    }
     for (size_t i = 0; i < y.size(); ++i) y[i] = 0;
     for (size_t j = 0; j < sign_.size(); ++j) {
       std::span<const double> u = ctx.input(static_cast<int>(j));

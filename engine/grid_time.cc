@@ -82,6 +82,17 @@ double DecimalGrid::Time(long i) const {
       (kMax - (start_digits_ < 0 ? -start_digits_ : start_digits_)) / interval_digits_)
     return binary;
   const __int128 digits = start_digits_ + static_cast<__int128>(i) * interval_digits_;
+  // Clinger's fast path: digits and the power of ten both exact in a double, so one IEEE
+  // multiplication or division is the correctly rounded decimal, as from_chars would give
+  // (the output grid asks for every point: formatting and parsing cost ~700 instructions).
+  constexpr __int128 kExact = __int128{1} << 53;
+  if (digits > -kExact && digits < kExact && exponent_ >= -22 && exponent_ <= 22) {
+    static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,
+                                        1e8,  1e9,  1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+                                        1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+    const double d = static_cast<double>(digits);
+    return exponent_ >= 0 ? d * kPow10[exponent_] : d / kPow10[-exponent_];
+  }
   const std::string text = ToString(digits) + "e" + std::to_string(exponent_);
   double t = binary;
   std::from_chars(text.data(), text.data() + text.size(), t);  // correctly rounded, once
