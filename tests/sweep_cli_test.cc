@@ -258,13 +258,16 @@ TEST(SweepCli, InterruptLeavesCompleteRowsAndResumeFinishesTheSameSummary) {
   std::string dir = TempDir();
   Write(dir, "osc.yaml", kOscillator);
   Write(dir, "s.yaml",
-        "wiresim_sweep: 1\ndiagram: osc.yaml\ngrid: {w: {from: 9, to: 11, count: 40}}\n"
+        "wiresim_sweep: 1\ndiagram: osc.yaml\ngrid: {w: {from: 9, to: 11, count: 400}}\n"
         "metrics: {peak: max_abs(scope.y)}\n");
   const std::string cmd = "'" + std::string(WIRESIM_BINARY) + "' sweep s.yaml -q --jobs 2 ";
-  // Started in the background and interrupted a moment later.
-  const std::string script = "cd '" + dir + "' && (" + cmd +
-                             "-o cut & pid=$!; sleep 0.3; kill -INT $pid; wait $pid; echo $? > "
-                             "status)";
+  // Started in the background and interrupted once it has written a few rows (not after a
+  // fixed time: a fast machine finished 40 runs in 0.3 s, a loaded one had not started).
+  const std::string script =
+      "cd '" + dir + "' && (" + cmd +
+      "-o cut & pid=$!; for i in $(seq 3000); do [ -f cut/summary.csv ] && "
+      "[ $(wc -l < cut/summary.csv) -ge 4 ] && break; sleep 0.01; done; kill -INT $pid; "
+      "wait $pid; echo $? > status)";
   ASSERT_EQ(std::system(script.c_str()), 0);
   const int status = std::stoi(ReadAll(dir + "/status"));
   const std::string cut = ReadAll(dir + "/cut/summary.csv");
@@ -279,7 +282,7 @@ TEST(SweepCli, InterruptLeavesCompleteRowsAndResumeFinishesTheSameSummary) {
   int n = 0;
   for (std::string line; std::getline(rows, line); ++n)
     EXPECT_NE(full.find(line + "\n"), std::string::npos) << line;
-  EXPECT_LT(n, 41);
+  EXPECT_LT(n, 401);
   auto r = RunCli("sweep s.yaml -q -o cut --resume --jobs 2", dir);
   ASSERT_EQ(r.exit_status, 0) << r.err;
   EXPECT_EQ(ReadAll(dir + "/cut/summary.csv"), full);
