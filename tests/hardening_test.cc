@@ -21,6 +21,8 @@
 namespace wiresim {
 namespace {
 
+using testing::ReadAll;
+
 using testing::CompileError;
 using testing::RunCli;
 using testing::TempDir;
@@ -29,13 +31,6 @@ std::string Write(const std::string& dir, const std::string& name, const std::st
   std::string path = dir + "/" + name;
   std::ofstream(path) << text;
   return path;
-}
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // Every line of a CSV is complete: it ends with a newline and has the header's field count.
@@ -141,6 +136,31 @@ struct Spawned {
   double cpu_after_signal = 0;  // CPU seconds the child used between the signal and its exit
 };
 
+// Starts `wiresim args...` in a child process, its stderr into `err_path`, stdin and stdout on
+// /dev/null; returns its pid.
+pid_t SpawnWiresim(const std::vector<std::string>& args, const std::string& err_path) {
+  pid_t pid = fork();
+  if (pid == 0) {
+    int fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 2);
+    int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    std::vector<char*> argv{const_cast<char*>(WIRESIM_BINARY)};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(WIRESIM_BINARY, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// User plus system CPU seconds of a rusage.
+double CpuSecondsOf(const struct rusage& ru) {
+  return static_cast<double>(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+}
+
 // The CPU seconds process `pid` has used so far (utime + stime of /proc/PID/stat), or -1.
 double CpuSeconds(pid_t pid) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
@@ -160,19 +180,7 @@ double CpuSeconds(pid_t pid) {
 Spawned RunAndSignal(const std::vector<std::string>& args, int sig, std::chrono::milliseconds cpu) {
   std::string dir = TempDir();
   std::string err_path = dir + "/stderr";
-  pid_t pid = fork();
-  if (pid == 0) {
-    int fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 2);
-    int null = ::open("/dev/null", O_RDWR);
-    ::dup2(null, 0);
-    ::dup2(null, 1);
-    std::vector<char*> argv{const_cast<char*>(WIRESIM_BINARY)};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(WIRESIM_BINARY, argv.data());
-    ::_exit(127);
-  }
+  pid_t pid = SpawnWiresim(args, err_path);
   const double wanted = std::chrono::duration<double>(cpu).count();
   for (int i = 0; i < 6000 && CpuSeconds(pid) < wanted; ++i)  // at most 60 s of waiting
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -182,9 +190,7 @@ Spawned RunAndSignal(const std::vector<std::string>& args, int sig, std::chrono:
   int status = 0;
   struct rusage usage {};
   ::wait4(pid, &status, 0, &usage);
-  s.cpu_after_signal = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
-                       1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) -
-                       cpu_at_signal;
+  s.cpu_after_signal = CpuSecondsOf(usage) - cpu_at_signal;
   s.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   s.err = ReadAll(err_path);
   return s;
@@ -278,14 +284,8 @@ TEST(OutputErrors, WriteErrorMidRunExitsOneAndKeepsWholeRows) {
 // enough that the pair costs well under a second in Release.
 
 // A sanitized build: memory per element is several times larger (shadow memory, redzones).
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(WIRESIM_TEST_UNDER_ASAN)
 constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
 #else
 constexpr bool kSanitized = false;
 #endif
@@ -306,26 +306,13 @@ struct ChildUsage {
 ChildUsage RunMeasured(const std::vector<std::string>& args) {
   std::string dir = TempDir();
   std::string err_path = dir + "/stderr";
-  pid_t pid = fork();
-  if (pid == 0) {
-    int fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 2);
-    int null = ::open("/dev/null", O_RDWR);
-    ::dup2(null, 0);
-    ::dup2(null, 1);
-    std::vector<char*> argv{const_cast<char*>(WIRESIM_BINARY)};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(WIRESIM_BINARY, argv.data());
-    ::_exit(127);
-  }
+  pid_t pid = SpawnWiresim(args, err_path);
   ChildUsage u;
   int status = 0;
   struct rusage ru {};
   ::wait4(pid, &status, 0, &ru);
   u.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  u.cpu_seconds = ru.ru_utime.tv_sec + ru.ru_utime.tv_usec * 1e-6 + ru.ru_stime.tv_sec +
-                  ru.ru_stime.tv_usec * 1e-6;
+  u.cpu_seconds = CpuSecondsOf(ru);
   u.peak_kb = ru.ru_maxrss;
   u.err = ReadAll(err_path);
   return u;

@@ -19,6 +19,8 @@
 namespace wiresim {
 namespace {
 
+using testing::ReadAll;
+
 using testing::CompileError;
 using testing::RunCli;
 using testing::TempDir;
@@ -27,13 +29,6 @@ std::string Write(const std::string& dir, const std::string& name, const std::st
   std::string path = dir + "/" + name;
   std::ofstream(path, std::ios::binary) << text;
   return path;
-}
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // Runs a shell script with the wiresim binary as $W (for ulimit and redirections).
@@ -246,14 +241,6 @@ TEST(Stdout, VersionIsTheProjectVersion) {
   EXPECT_EQ(r.out, "wiresim " + version + "\n");
 }
 
-// GCC says __SANITIZE_ADDRESS__; clang (the sanitizer legs of tools/test.sh) says __has_feature.
-#if defined(__SANITIZE_ADDRESS__)
-#define WIRESIM_TEST_UNDER_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define WIRESIM_TEST_UNDER_ASAN 1
-#endif
-#endif
 #if !defined(WIRESIM_TEST_UNDER_ASAN)
 TEST(Exceptions, OutOfMemoryInCheckIsAMessageNotAnAbort) {
   // A 300,000-number table under a 40 MB address-space limit: a std::bad_alloc somewhere in

@@ -15,14 +15,9 @@
 namespace wiresim {
 namespace {
 
-using testing::RunCli;
+using testing::ReadAll;
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::RunCli;
 
 // sha256sum's digest of `path`, an independent implementation.
 std::string Sha256sum(const std::string& path) {

@@ -12,21 +12,13 @@
 namespace wiresim {
 namespace {
 
+using testing::ReadAll;
+
 using testing::RunCli;
 using testing::TempDir;
 
 // y' = (k u - y) / tau, a unit step at 0: y = k (1 - exp(-t / tau)).
-constexpr const char* kLag = R"(wiresim: 1
-parameters: {k: 1, tau: 1}
-simulation: {stop_time: 3}
-blocks:
-  u: {type: Step, time: 0, before: 0, after: 1}
-  g: {type: TransferFcn, num: [k], den: [tau, 1]}
-  scope: {type: Scope, inputs: [y]}
-connections:
-  - u -> g
-  - g -> scope.y
-)";
+const std::string kLag = testing::LagDiagram(3);
 
 constexpr const char* kLagSweep = R"(wiresim_sweep: 1
 diagram: lag.yaml
@@ -44,13 +36,6 @@ std::string Write(const std::string& dir, const std::string& name, const std::st
   std::string path = dir + "/" + name;
   std::ofstream(path) << text;
   return path;
-}
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 std::vector<std::vector<std::string>> ReadRows(const std::string& path) {

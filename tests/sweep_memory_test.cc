@@ -20,7 +20,7 @@ long PeakResidentKb() {
 }
 
 TEST(SweepMemory, PeakResidentSetDoesNotGrowFromRun100ToRun2000) {
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#if defined(WIRESIM_TEST_UNDER_ASAN) || defined(WIRESIM_TEST_UNDER_TSAN)
   GTEST_SKIP() << "a sanitizer's quarantine keeps freed memory resident: no bound holds";
 #endif
   const std::string dir = testing::TempDir();

@@ -12,20 +12,12 @@
 namespace wiresim {
 namespace {
 
+using testing::ReadAll;
+
 using testing::RunCli;
 using testing::TempDir;
 
-constexpr const char* kLag = R"(wiresim: 1
-parameters: {k: 1, tau: 1}
-simulation: {stop_time: 1}
-blocks:
-  u: {type: Step, time: 0, before: 0, after: 1}
-  g: {type: TransferFcn, num: [k], den: [tau, 1]}
-  scope: {type: Scope, inputs: [y]}
-connections:
-  - u -> g
-  - g -> scope.y
-)";
+const std::string kLag = testing::LagDiagram(1);
 
 // 8 runs: tau 0 makes the diagram invalid (a message), keep: all writes runs/<i>/.
 constexpr const char* kSweep = R"(wiresim_sweep: 1
@@ -41,13 +33,6 @@ metrics:
   y_end: final(scope.y)
 keep: all
 )";
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string MergeDir() {
   const std::string dir = TempDir();

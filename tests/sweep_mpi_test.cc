@@ -13,27 +13,12 @@
 namespace wiresim {
 namespace {
 
+using testing::ReadAll;
+
 using testing::RunCli;
 using testing::TempDir;
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-constexpr const char* kLag = R"(wiresim: 1
-parameters: {k: 1, tau: 1}
-simulation: {stop_time: 2}
-blocks:
-  u: {type: Step, time: 0, before: 0, after: 1}
-  g: {type: TransferFcn, num: [k], den: [tau, 1]}
-  scope: {type: Scope, inputs: [y]}
-connections:
-  - u -> g
-  - g -> scope.y
-)";
+const std::string kLag = testing::LagDiagram(2);
 
 // 40 runs; tau 0 is invalid (messages); keep: failed keeps none, keep: all would too.
 constexpr const char* kSweep = R"(wiresim_sweep: 1

@@ -15,12 +15,7 @@
 namespace wiresim {
 namespace {
 
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using testing::ReadAll;
 
 std::string Quoted(const std::string& s) { return "'" + s + "'"; }
 

@@ -14,15 +14,10 @@
 namespace wiresim {
 namespace {
 
+using testing::ReadAll;
+
 using testing::SourceDir;
 using testing::TempDir;
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Runs `runs` of the sweep one after another on one worker (re-bound from each run to the
 // next, however far apart) and compiled for each run alone; expects the same rows.

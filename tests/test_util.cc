@@ -78,6 +78,22 @@ const ScopeData& Scope(const RunResult& r, const std::string& name) {
   return it->second;
 }
 
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string LagDiagram(double stop_time) {
+  std::ostringstream text;
+  text << "wiresim: 1\nparameters: {k: 1, tau: 1}\nsimulation: {stop_time: " << stop_time
+       << "}\nblocks:\n  u: {type: Step, time: 0, before: 0, after: 1}\n"
+          "  g: {type: TransferFcn, num: [k], den: [tau, 1]}\n"
+          "  scope: {type: Scope, inputs: [y]}\nconnections:\n  - u -> g\n  - g -> scope.y\n";
+  return text.str();
+}
+
 ScopeData ReadCsv(const std::string& path) {
   ScopeData data;
   std::ifstream in(path);

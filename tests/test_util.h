@@ -6,6 +6,23 @@
 #include <string>
 #include <vector>
 
+// WIRESIM_TEST_UNDER_ASAN / WIRESIM_TEST_UNDER_TSAN: this test binary is built with that
+// sanitizer (GCC says __SANITIZE_ADDRESS__, clang, as in tools/test.sh, says __has_feature).
+#if defined(__SANITIZE_ADDRESS__)
+#define WIRESIM_TEST_UNDER_ASAN 1
+#endif
+#if defined(__SANITIZE_THREAD__)
+#define WIRESIM_TEST_UNDER_TSAN 1
+#endif
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define WIRESIM_TEST_UNDER_ASAN 1
+#endif
+#if __has_feature(thread_sanitizer)
+#define WIRESIM_TEST_UNDER_TSAN 1
+#endif
+#endif
+
 namespace wiresim::testing {
 
 // Does `text` contain `part`? (error messages in EXPECT_TRUE, with the text streamed after).
@@ -59,5 +76,10 @@ std::string TempDir();
 std::string SourceDir();
 // Reads a CSV written by a Scope.
 ScopeData ReadCsv(const std::string& path);
+// The whole file, byte for byte ("" when it cannot be read).
+std::string ReadAll(const std::string& path);
+// y' = (k u - y) / tau after a unit step at 0 (y = k (1 - exp(-t / tau))), with workspace
+// parameters k = 1 and tau = 1 and one Scope `scope` with input y: the sweep tests' diagram.
+std::string LagDiagram(double stop_time);
 
 }  // namespace wiresim::testing
