@@ -16,12 +16,7 @@ namespace {
 using testing::CompileError;
 using testing::RunCli;
 using testing::TempDir;
-
-std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
-  std::string path = dir + "/" + name;
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
+using testing::Write;
 
 // A diagram whose only block is a Subsystem of `file`.
 std::string SubsystemOf(const std::string& file) {

@@ -26,12 +26,7 @@ using testing::ReadAll;
 using testing::CompileError;
 using testing::RunCli;
 using testing::TempDir;
-
-std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
-  std::string path = dir + "/" + name;
-  std::ofstream(path) << text;
-  return path;
-}
+using testing::Write;
 
 // Every line of a CSV is complete: it ends with a newline and has the header's field count.
 // Returns the number of data rows.

@@ -24,12 +24,7 @@ using testing::ReadAll;
 using testing::CompileError;
 using testing::RunCli;
 using testing::TempDir;
-
-std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
-  std::string path = dir + "/" + name;
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
+using testing::Write;
 
 // Runs a shell script with the wiresim binary as $W (for ulimit and redirections).
 testing::CliResult Shell(const std::string& script) {

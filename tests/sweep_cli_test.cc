@@ -16,6 +16,7 @@ using testing::ReadAll;
 
 using testing::RunCli;
 using testing::TempDir;
+using testing::Write;
 
 // y' = (k u - y) / tau, a unit step at 0: y = k (1 - exp(-t / tau)).
 const std::string kLag = testing::LagDiagram(3);
@@ -31,12 +32,6 @@ metrics:
   area: integral(scope.y)
   settle: settling_time(scope.y, k * (1 - exp(-3 / tau)), 0.02)
 )";
-
-std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
-  std::string path = dir + "/" + name;
-  std::ofstream(path) << text;
-  return path;
-}
 
 std::vector<std::vector<std::string>> ReadRows(const std::string& path) {
   std::vector<std::vector<std::string>> rows;

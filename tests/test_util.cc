@@ -85,6 +85,12 @@ std::string ReadAll(const std::string& path) {
   return s.str();
 }
 
+std::string Write(const std::string& dir, const std::string& name, const std::string& text) {
+  std::string path = dir + "/" + name;
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
 std::string LagDiagram(double stop_time) {
   std::ostringstream text;
   text << "wiresim: 1\nparameters: {k: 1, tau: 1}\nsimulation: {stop_time: " << stop_time

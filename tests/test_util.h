@@ -78,6 +78,8 @@ std::string SourceDir();
 ScopeData ReadCsv(const std::string& path);
 // The whole file, byte for byte ("" when it cannot be read).
 std::string ReadAll(const std::string& path);
+// Writes `text` byte for byte to DIR/NAME and returns that path.
+std::string Write(const std::string& dir, const std::string& name, const std::string& text);
 // y' = (k u - y) / tau after a unit step at 0 (y = k (1 - exp(-t / tau))), with workspace
 // parameters k = 1 and tau = 1 and one Scope `scope` with input y: the sweep tests' diagram.
 std::string LagDiagram(double stop_time);
