@@ -56,7 +56,11 @@ endif()
 find_package(yaml-cpp REQUIRED)
 find_package(muparser REQUIRED)
 find_package(CLI11 QUIET)
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # SHA-256 of a sweep's inputs (--resume)
+# SHA-256 (engine/sha256.cc) of the files a run read (run.yaml) and of a sweep's inputs
+# (--resume): nettle, whose digest is a plain function call (OpenSSL's EVP loads its
+# configuration on first use, a fifth of a whole `wiresim run`).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
 find_package(Threads REQUIRED)                    # a sweep's --jobs
 
 # The engine: knows no block by name.
@@ -69,7 +73,7 @@ set_source_files_properties(engine/run_record.cc PROPERTIES
 target_link_libraries(wiresim_engine PUBLIC Eigen3::Eigen yaml-cpp muparser::muparser
                       SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
-target_link_libraries(wiresim_engine PUBLIC OpenSSL::Crypto Threads::Threads)  # sweeps
+target_link_libraries(wiresim_engine PUBLIC PkgConfig::NETTLE Threads::Threads)  # sweeps
 
 # The block library: an OBJECT library so that every file's static registration is linked in.
 # A new block is one file in blocks/; this glob picks it up.

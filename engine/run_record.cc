@@ -1,6 +1,5 @@
 #include "engine/run_record.h"
 
-#include <openssl/evp.h>
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
@@ -9,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "engine/sha256.h"
 #include "engine/value.h"
 
 #ifndef WIRESIM_VERSION
@@ -75,29 +75,6 @@ void EmitStatistics(YAML::Emitter& out, const SimulationStats& st) {
 }  // namespace
 
 const char* WiresimVersion() { return WIRESIM_VERSION; }
-
-std::string Sha256OfFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot read '" + path + "'");
-  // OpenSSL's libcrypto, which the engine links already (the sweep's input hashes).
-  std::unique_ptr<EVP_MD_CTX, decltype(&EVP_MD_CTX_free)> ctx(EVP_MD_CTX_new(), EVP_MD_CTX_free);
-  if (ctx == nullptr || EVP_DigestInit_ex(ctx.get(), EVP_sha256(), nullptr) != 1)
-    throw std::runtime_error("SHA-256 unavailable");
-  char buf[1 << 16];
-  while (in.read(buf, sizeof buf) || in.gcount() > 0)
-    EVP_DigestUpdate(ctx.get(), buf, static_cast<size_t>(in.gcount()));
-  unsigned char digest[EVP_MAX_MD_SIZE];
-  unsigned int length = 0;
-  EVP_DigestFinal_ex(ctx.get(), digest, &length);
-  static const char kHex[] = "0123456789abcdef";
-  std::string hex;
-  for (unsigned int i = 0; i < length; ++i) {
-    const unsigned char b = digest[i];
-    hex += kHex[b >> 4];
-    hex += kHex[b & 15];
-  }
-  return hex;
-}
 
 std::string RunRecordYaml(const RunRecord& r) {
   const FlatDiagram& flat = r.diagram->flat;

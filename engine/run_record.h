@@ -30,9 +30,6 @@ std::string RunRecordYaml(const RunRecord& record);
 // "" or, when it cannot be written, why.
 std::string WriteRunRecord(const std::string& dir, const RunRecord& record);
 
-// The SHA-256 of a file's bytes as 64 lowercase hex digits (OpenSSL); throws when unreadable.
-std::string Sha256OfFile(const std::string& path);
-
 // wiresim's version, from CMake's project(VERSION).
 const char* WiresimVersion();
 

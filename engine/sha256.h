@@ -1,4 +1,4 @@
-// SHA-256 digests (OpenSSL's libcrypto), as lowercase hex: what `sha256sum` prints.
+// SHA-256 digests (nettle), as lowercase hex: what `sha256sum` prints.
 #pragma once
 
 #include <string>

@@ -3,7 +3,7 @@
 set -euo pipefail
 packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libmuparser-dev
           libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
-          nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil libssl-dev graphviz
+          nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil nettle-dev graphviz
           pybind11-dev python3-dev python3-numpy)
 packages+=(libsuitesparse-dev)  # KLU for the optimized CVODE (tools/build_sundials.sh)
 packages+=(libopenmpi-dev)  # optional MPI: mpirun -n K wiresim sweep (found by CMake's FindMPI)
