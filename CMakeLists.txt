@@ -117,9 +117,18 @@ if(NOT WIRESIM_SANITIZE AND NOT WIRESIM_FUZZ AND NOT WIRESIM_TSAN)
   find_package(MPI COMPONENTS C QUIET)
 endif()
 if(MPI_C_FOUND)
-  target_link_libraries(wiresim PRIVATE MPI::MPI_C)
-  # The C API only: mpi.h would otherwise pull in the C++ bindings (libmpi_cxx).
-  target_compile_definitions(wiresim PRIVATE WIRESIM_HAVE_MPI=1 OMPI_SKIP_MPICXX=1 MPICH_SKIP_MPICXX=1)
+  # The MPI calls live in a module next to the executable, which `wiresim sweep` loads only
+  # when a launcher started several ranks: the executable links no MPI, so that no other
+  # command loads OpenMPI and the seven libraries it brings (tools/cli/mpi/mpi_ops.h).
+  add_library(wiresim_mpi MODULE tools/cli/mpi/mpi_module.c)
+  target_include_directories(wiresim_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(wiresim_mpi PRIVATE MPI::MPI_C)
+  set_target_properties(wiresim_mpi PROPERTIES PREFIX "" OUTPUT_NAME wiresim-mpi
+                        C_VISIBILITY_PRESET hidden
+                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  add_dependencies(wiresim wiresim_mpi)
+  target_compile_definitions(wiresim PRIVATE WIRESIM_MPI_MODULE="wiresim-mpi.so")
+  target_link_libraries(wiresim PRIVATE ${CMAKE_DL_LIBS})
 endif()
 
 if(WIRESIM_BUILD_TESTS)

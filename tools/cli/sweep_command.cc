@@ -141,11 +141,14 @@ int SweepOnRank(const SweepArgs& args, const MpiWorld& mpi, long shard, long sha
         });
     if (mpi.active())
       options.serve = [&dispatcher](const std::function<long()>& take) { dispatcher.Serve(take); };
-    const bool complete = ExecuteRuns(runner, todo, options, [&](RunResult r) {
+    bool complete = ExecuteRuns(runner, todo, options, [&](RunResult r) {
       progress.Count(r.status);
       output.Add(r);
     });
-    if (mpi.active()) dispatcher.Finish();
+    if (mpi.active()) {
+      dispatcher.Finish();
+      complete = complete && !dispatcher.lost();  // a rank stopped with runs it held
+    }
     output.Finish();
     // Diagram files a run's values named (a grid over a subsystem's file) were read too.
     WriteInputDigests(args.output_dir, sweep.path, runner.cache()->Paths());
@@ -153,7 +156,7 @@ int SweepOnRank(const SweepArgs& args, const MpiWorld& mpi, long shard, long sha
     if (!complete) {
       std::cerr << "wiresim: sweep interrupted; " << args.output_dir
                 << "/summary.csv holds the runs done (--resume finishes the sweep)\n";
-      return 128 + static_cast<int>(g_sweep_interrupt);
+      return g_sweep_interrupt ? 128 + static_cast<int>(g_sweep_interrupt) : 1;
     }
     if (!args.quiet)
       std::cerr << "wiresim: " << todo.size() << " run" << (todo.size() == 1 ? "" : "s")

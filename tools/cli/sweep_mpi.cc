@@ -1,17 +1,20 @@
 #include "tools/cli/sweep_mpi.h"
 
-#include "engine/simulator.h"
+#include <dlfcn.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <deque>
+#include <filesystem>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
-#ifdef WIRESIM_HAVE_MPI
-#include <mpi.h>
-#endif
+#include "engine/simulator.h"
+#include "tools/cli/mpi/mpi_ops.h"
 
 namespace wiresim::cli {
 
@@ -24,11 +27,56 @@ int LaunchedRanks() {
   return 1;
 }
 
-#ifdef WIRESIM_HAVE_MPI
+const WiresimMpiOps* g_mpi = nullptr;  // the loaded module, once StartMpi found several ranks
+
+#ifdef WIRESIM_MPI_MODULE
+
+// The module lives next to the executable (the build directory, or an installed bin/).
+std::string ModulePath() {
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  return (error ? std::filesystem::path(WIRESIM_MPI_MODULE)
+                : exe.parent_path() / WIRESIM_MPI_MODULE)
+      .string();
+}
+
+const WiresimMpiOps* LoadMpiModule() {
+  const std::string path = ModulePath();
+  // RTLD_GLOBAL: OpenMPI loads its own components later, which look for libmpi's symbols.
+  void* module = dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL);
+  const char* why = module ? nullptr : dlerror();
+  auto ops_of = module
+                    ? reinterpret_cast<WiresimMpiOpsFunction>(dlsym(module, WIRESIM_MPI_OPS_SYMBOL))
+                    : nullptr;
+  const WiresimMpiOps* ops = ops_of ? ops_of() : nullptr;
+  if (ops == nullptr || ops->version != WIRESIM_MPI_OPS_VERSION)
+    throw std::runtime_error(
+        "mpirun started several copies of wiresim, but its MPI module " + path +
+        (why ? " cannot be loaded (" + std::string(why) + ")" : " is not this wiresim's") +
+        "; each copy would run the whole sweep into the same directory. Rebuild wiresim "
+        "(target wiresim-mpi), or run shards (--shard I/N) and wiresim sweep-merge");
+  return ops;
+}
+
+#else  // no MPI at build time
+
+const WiresimMpiOps* LoadMpiModule() {
+  throw std::runtime_error(
+      "this wiresim was built without MPI, but mpirun started several copies (each would "
+      "run the whole sweep into the same directory); build with libopenmpi-dev installed, "
+      "or run shards (--shard I/N) and wiresim sweep-merge");
+}
+
+#endif
 
 constexpr int kResultTag = 1;  // rank > 0 -> 0: {run, status, summary length} + rows
 constexpr int kRunTag = 2;     // 0 -> rank > 0: the next run, or -1 (stop)
-constexpr std::int64_t kFirstRequest = -1, kLeaving = -2;
+// A message to rank 0 is a run's result (run >= 0) or a request without one; every one but
+// kLeaving is answered with one run (or -1). kLeaving: the rank asks for nothing more.
+constexpr std::int64_t kRequest = -1, kLeaving = -2;
+// Runs a rank asks for ahead: with two, the answer to "next" arrives while it computes the
+// run it holds, so it never waits for rank 0 between runs.
+constexpr int kRunsAhead = 2;
 
 void SendResult(std::int64_t run, const RunResult* r, const SweepFile& sweep) {
   std::string summary = r ? SummaryRow(sweep, *r) : "", message = r ? MessageRow(*r) : "";
@@ -38,89 +86,111 @@ void SendResult(std::int64_t run, const RunResult* r, const SweepFile& sweep) {
   std::memcpy(buf.data(), head, sizeof head);
   std::memcpy(buf.data() + sizeof head, summary.data(), summary.size());
   std::memcpy(buf.data() + sizeof head + summary.size(), message.data(), message.size());
-  MPI_Send(buf.data(), static_cast<int>(buf.size()), MPI_BYTE, 0, kResultTag, MPI_COMM_WORLD);
+  g_mpi->send(buf.data(), static_cast<int>(buf.size()), 0, kResultTag);
 }
 
-#endif
+// Waits for a message without spinning: OpenMPI's blocking calls poll a core at 100 % while
+// they wait, which on a machine with as many ranks as cores takes the core from a worker.
+// Short sleeps first (an answer usually comes within a millisecond), then up to 1 ms.
+void WaitForMessage(int source, int tag, int* from, int* bytes) {
+  auto pause = std::chrono::microseconds(20);
+  while (!g_mpi->iprobe(source, tag, from, bytes)) {
+    std::this_thread::sleep_for(pause);
+    pause = std::min(2 * pause, std::chrono::microseconds(1000));
+  }
+}
+
+std::int64_t ReceiveRun() {
+  int from = 0, bytes = 0;
+  WaitForMessage(0, kRunTag, &from, &bytes);
+  std::int64_t next = -1;
+  g_mpi->recv(&next, sizeof next, 0, kRunTag);
+  return next;
+}
 
 }  // namespace
-
-#ifdef WIRESIM_HAVE_MPI
 
 MpiWorld StartMpi() {
   MpiWorld world;
   if (LaunchedRanks() <= 1) return world;
-  MPI_Init(nullptr, nullptr);
-  MPI_Comm_rank(MPI_COMM_WORLD, &world.rank);
-  MPI_Comm_size(MPI_COMM_WORLD, &world.size);
-  if (!world.active()) MPI_Finalize();
+  g_mpi = LoadMpiModule();
+  if (g_mpi->init(&world.rank, &world.size) != 0)
+    throw std::runtime_error("MPI_Init_thread failed");
+  if (!world.active()) g_mpi->finalize();
   return world;
 }
 
 void StopMpi() {
-  int started = 0, finished = 0;
-  MPI_Initialized(&started);
-  MPI_Finalized(&finished);
-  if (started && !finished) MPI_Finalize();
+  if (g_mpi) g_mpi->finalize();
 }
 
 void AbortMpi(int status) {
-  MPI_Abort(MPI_COMM_WORLD, status);
+  if (g_mpi) g_mpi->abort(status);
   std::exit(status);
 }
 
 bool ServeRank0(const SweepRunner& runner, const std::string& output_dir,
                 const volatile std::sig_atomic_t* interrupt) {
   SweepWorker worker;
-  std::int64_t done = kFirstRequest;
-  RunResult result;
-  bool have = false;
-  while (true) {
-    SendResult(have ? done : kFirstRequest, have ? &result : nullptr, runner.sweep());
-    std::int64_t next = -1;
-    MPI_Recv(&next, 1, MPI_INT64_T, 0, kRunTag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    if (next < 0) return true;
-    try {
-      result = runner.Run(next, interrupt, &worker);
-    } catch (const InterruptedError&) {
-      SendResult(kLeaving, nullptr, runner.sweep());
-      return false;
+  std::deque<std::int64_t> runs;  // handed to this rank, not yet carried out
+  int asked = 0;                  // messages rank 0 has not answered yet
+  for (int i = 0; i < kRunsAhead; ++i, ++asked) SendResult(kRequest, nullptr, runner.sweep());
+  int from = 0, bytes = 0;
+  bool interrupted = false;
+  while (!interrupted) {
+    // Every answer that has arrived; wait for one only when there is nothing to run.
+    while (asked > 0 && (runs.empty() || g_mpi->iprobe(0, kRunTag, &from, &bytes))) {
+      const std::int64_t next = ReceiveRun();
+      --asked;
+      if (next >= 0) runs.push_back(next);
     }
-    if (result.kept) result.kept->WriteCsv(output_dir + "/runs/" + std::to_string(next));
-    done = next;
-    have = true;
+    if (runs.empty()) break;  // rank 0 answered every request with "stop"
+    const std::int64_t run = runs.front();
+    runs.pop_front();
+    try {
+      const RunResult result = runner.Run(run, interrupt, &worker);
+      if (result.kept) result.kept->WriteCsv(output_dir + "/runs/" + std::to_string(run));
+      SendResult(run, &result, runner.sweep());
+      ++asked;
+    } catch (const InterruptedError&) {
+      interrupted = true;
+    }
   }
+  for (; asked > 0; --asked) ReceiveRun();  // so that no answer is left in flight
+  SendResult(kLeaving, nullptr, runner.sweep());
+  return !interrupted;
 }
 
+MpiDispatcher::MpiDispatcher(int size, OnRows on_rows)
+    : active_(size - 1), handed_(static_cast<size_t>(size), 0), on_rows_(std::move(on_rows)) {}
+
 bool MpiDispatcher::HandleOne(bool block, const std::function<long()>& take) {
-  MPI_Status st;
-  int flag = 1;
+  int from = 0, bytes = 0;
   if (block) {
-    MPI_Probe(MPI_ANY_SOURCE, kResultTag, MPI_COMM_WORLD, &st);
-  } else {
-    MPI_Iprobe(MPI_ANY_SOURCE, kResultTag, MPI_COMM_WORLD, &flag, &st);
+    WaitForMessage(-1, kResultTag, &from, &bytes);
+  } else if (!g_mpi->iprobe(-1, kResultTag, &from, &bytes)) {
+    return false;
   }
-  if (!flag) return false;
-  int bytes = 0;
-  MPI_Get_count(&st, MPI_BYTE, &bytes);
   std::vector<char> buf(static_cast<size_t>(bytes));
-  MPI_Recv(buf.data(), bytes, MPI_BYTE, st.MPI_SOURCE, kResultTag, MPI_COMM_WORLD,
-           MPI_STATUS_IGNORE);
+  g_mpi->recv(buf.data(), bytes, from, kResultTag);
   std::int64_t head[3];
   std::memcpy(head, buf.data(), sizeof head);
+  long& handed = handed_[static_cast<size_t>(from)];
   if (head[0] == kLeaving) {
     --active_;
+    if (handed > 0) lost_ = true;  // it was interrupted: its runs are not in the summary
     return true;
   }
   if (head[0] >= 0) {
+    --handed;
     const char* text = buf.data() + sizeof head;
     const size_t summary = static_cast<size_t>(head[2]);
     on_rows_(head[0], static_cast<RunStatus>(head[1]), std::string(text, summary),
              std::string(text + summary, buf.size() - sizeof head - summary));
   }
   const std::int64_t next = take();
-  MPI_Send(&next, 1, MPI_INT64_T, st.MPI_SOURCE, kRunTag, MPI_COMM_WORLD);
-  if (next < 0) --active_;
+  g_mpi->send(&next, sizeof next, from, kRunTag);
+  if (next >= 0) ++handed;
   return true;
 }
 
@@ -132,26 +202,5 @@ void MpiDispatcher::Serve(const std::function<long()>& take) {
 void MpiDispatcher::Finish() {
   while (active_ > 0) HandleOne(true, [] { return -1L; });
 }
-
-#else  // no MPI at build time
-
-MpiWorld StartMpi() {
-  if (LaunchedRanks() > 1)
-    throw std::runtime_error(
-        "this wiresim was built without MPI, but mpirun started several copies (each would "
-        "run the whole sweep into the same directory); build with libopenmpi-dev installed, "
-        "or run shards (--shard I/N) and wiresim sweep-merge");
-  return {};
-}
-void StopMpi() {}
-void AbortMpi(int status) { std::exit(status); }
-bool ServeRank0(const SweepRunner&, const std::string&, const volatile std::sig_atomic_t*) {
-  return true;
-}
-void MpiDispatcher::Serve(const std::function<long()>&) {}
-void MpiDispatcher::Finish() {}
-bool MpiDispatcher::HandleOne(bool, const std::function<long()>&) { return false; }
-
-#endif
 
 }  // namespace wiresim::cli

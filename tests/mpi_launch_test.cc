@@ -1,0 +1,116 @@
+// wiresim and MPI launchers: the executable links no MPI (its MPI calls live in the module
+// wiresim-mpi.so next to it, loaded only when a launcher started several ranks of a sweep); a
+// wiresim without that module refuses several ranks; and an mpirun sweep ended by SIGTERM to
+// its ranks (what a batch scheduler's cancel sends) leaves a summary that --resume completes to
+// the bytes of an uninterrupted one.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+#include "test_util.h"
+
+namespace wiresim {
+namespace {
+
+using testing::ReadAll;
+using testing::TempDir;
+using testing::Write;
+
+int Shell(const std::string& script) {
+  const int status = std::system(script.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+TEST(MpiLaunch, TheExecutableLoadsNoMpiLibrary) {
+  // What ldd prints: the dynamic loader lists every library the executable would load.
+  const std::string dir = TempDir();
+  ASSERT_EQ(
+      Shell("LD_TRACE_LOADED_OBJECTS=1 '" + std::string(WIRESIM_BINARY) + "' > '" + dir + "/libs'"),
+      0);
+  const std::string libs = ReadAll(dir + "/libs");
+  EXPECT_NE(libs.find("libsundials_cvode"), std::string::npos) << libs;  // the list is real
+  for (const char* mpi : {"libmpi", "libopen-rte", "libopen-pal", "libhwloc", "libcrypto"})
+    EXPECT_EQ(libs.find(mpi), std::string::npos) << mpi << " in\n" << libs;
+}
+
+TEST(MpiLaunch, SeveralRanksWithoutTheModuleAreRefused) {
+  // A copy of the executable alone in a directory: no wiresim-mpi.so beside it. The launcher's
+  // variable is all it sees of mpirun.
+  const std::string dir = TempDir();
+  std::filesystem::copy_file(WIRESIM_BINARY, dir + "/wiresim");
+  Write(dir, "lag.yaml", testing::LagDiagram(1));
+  Write(dir, "s.yaml", "wiresim_sweep: 1\ndiagram: lag.yaml\ngrid: {tau: [1, 2]}\n");
+  const int status = Shell("cd '" + dir +
+                           "' && OMPI_COMM_WORLD_SIZE=2 ./wiresim sweep s.yaml -q -o out "
+                           "2> err");
+  EXPECT_EQ(status, 2);
+  const std::string err = ReadAll(dir + "/err");
+  EXPECT_NE(err.find("mpirun started several copies"), std::string::npos) << err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/summary.csv"));
+  // One rank is no MPI job: it runs as without a launcher.
+  EXPECT_EQ(Shell("cd '" + dir + "' && OMPI_COMM_WORLD_SIZE=1 ./wiresim sweep s.yaml -q -o one"),
+            0);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/one/summary.csv"));
+}
+
+// About 1.5 ms a run at w = 10 and 40 ms at w = 3000 (a run checks for the signal as it goes).
+constexpr const char* kOscillator = R"(wiresim: 1
+parameters: {w: 10}
+simulation: {stop_time: 10}
+blocks:
+  u: {type: Sine, amplitude: 1, frequency: w}
+  g: {type: TransferFcn, num: [1], den: [1, 0.1, 100]}
+  scope: {type: Scope, inputs: [y]}
+connections:
+  - u -> g
+  - g -> scope.y
+)";
+
+TEST(MpiLaunch, RanksEndedBySigtermLeaveASummaryThatResumeCompletes) {
+#ifndef WIRESIM_MPIEXEC
+  GTEST_SKIP() << "MPI was not found at build time: wiresim has no mpirun support";
+#else
+  const std::string dir = TempDir();
+  Write(dir, "osc.yaml", kOscillator);
+  // 8 quick runs, then 6 slow ones that are still running when the signal comes.
+  std::string grid = "[10, 10.5, 11, 11.5, 12, 12.5, 13, 13.5";
+  for (int w = 3000; w < 3006; ++w) grid += ", " + std::to_string(w);
+  Write(dir, "s.yaml",
+        "wiresim_sweep: 1\ndiagram: osc.yaml\ngrid: {w: " + grid +
+            "]}\nmetrics: {peak: max_abs(scope.y)}\n");
+  const std::string wiresim = "'" + std::string(WIRESIM_BINARY) + "'";
+  const std::string root = ::getuid() == 0 ? " --allow-run-as-root" : "";
+  // SIGTERM to mpirun's children (the ranks) once rank 0 has written a few rows. mpirun then
+  // waits odls_base_sigkill_timeout (1 s) twice before it ends; 0 here, for a fast test.
+  const std::string script =
+      "cd '" + dir + "' && ('" + WIRESIM_MPIEXEC +
+      "' -n 2 --oversubscribe --mca odls_base_sigkill_timeout 0" + root + " " + wiresim +
+      " sweep s.yaml -q -o cut > mpi.log 2>&1 & pid=$!; for i in $(seq 3000); do "
+      "[ -f cut/summary.csv ] && [ $(wc -l < cut/summary.csv) -ge 4 ] && break; sleep 0.01; "
+      "done; pkill -TERM -P $pid; wait $pid; echo $? > status)";
+  ASSERT_EQ(Shell(script), 0);
+  ASSERT_EQ(Shell("cd '" + dir + "' && " + wiresim + " sweep s.yaml -q -o full --jobs 2"), 0);
+  const std::string full = ReadAll(dir + "/full/summary.csv");
+  const std::string cut = ReadAll(dir + "/cut/summary.csv");
+  if (std::stoi(ReadAll(dir + "/status")) == 0) GTEST_SKIP() << "finished before the signal";
+  // Whole rows of the uninterrupted summary only, some missing.
+  ASSERT_FALSE(cut.empty());
+  EXPECT_EQ(cut.back(), '\n');
+  std::istringstream rows(cut);
+  int n = 0;
+  for (std::string line; std::getline(rows, line); ++n)
+    EXPECT_NE(full.find(line + "\n"), std::string::npos) << line;
+  EXPECT_LT(n, 14) << ReadAll(dir + "/mpi.log");
+  ASSERT_EQ(Shell("cd '" + dir + "' && " + wiresim + " sweep s.yaml -q -o cut --resume --jobs 2"),
+            0);
+  EXPECT_EQ(ReadAll(dir + "/cut/summary.csv"), full);
+#endif
+}
+
+}  // namespace
+}  // namespace wiresim
