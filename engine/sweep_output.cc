@@ -64,7 +64,7 @@ void SweepOutput::LoadExisting() {
     if (run < 0 || run >= total || !expected_(run))
       throw DiagramError({summary_path, static_cast<int>(i + 1), 1},
                          "--resume: a row that is not a run of this sweep");
-    rows_[run].summary = records[i];
+    Keep(run, {records[i], ""});
   }
   for (const std::string& m : CsvRecords(ReadWhole(Join(dir_, "messages.csv")))) {
     const long run = SummaryRowRun(m);
@@ -86,14 +86,24 @@ void SweepOutput::Begin() {
   WriteReady();
 }
 
+bool SweepOutput::Done(long run) const {
+  // Every run before next_ that this process carries out has been written.
+  return run < next_ ? expected_(run) : rows_.count(run) > 0;
+}
+
+void SweepOutput::Keep(long run, Rows rows) {
+  if (!Done(run)) ++done_count_;
+  rows_[run] = std::move(rows);
+}
+
 void SweepOutput::Add(const RunResult& r) {
   if (r.kept) r.kept->WriteCsv(Join(Join(dir_, "runs"), std::to_string(r.run)));
-  rows_[r.run] = {SummaryRow(sweep_, r), MessageRow(r)};
+  Keep(r.run, {SummaryRow(sweep_, r), MessageRow(r)});
   WriteReady();
 }
 
 void SweepOutput::AddRows(long run, std::string summary, std::string message) {
-  rows_[run] = {std::move(summary), std::move(message)};
+  Keep(run, {std::move(summary), std::move(message)});
   WriteReady();
 }
 
@@ -109,6 +119,7 @@ void SweepOutput::WriteReady() {
     auto it = rows_.find(next_);
     if (it != rows_.end()) {
       WriteRows(it->second);
+      rows_.erase(it);
       wrote = true;
     } else if (expected_(next_)) {
       break;
@@ -124,8 +135,8 @@ void SweepOutput::WriteReady() {
 }
 
 void SweepOutput::Finish() {
-  for (auto it = rows_.lower_bound(next_); it != rows_.end(); ++it) WriteRows(it->second);
-  next_ = sweep_.total_runs();
+  for (const auto& [run, rows] : rows_) WriteRows(rows);
+  rows_.clear();
   summary_.close();
   messages_.close();
   if (!summary_ || !messages_)

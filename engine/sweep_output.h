@@ -3,7 +3,9 @@
 //
 // Rows are written as soon as every run before them is written, so summary.csv always holds
 // whole rows in run order; Finish() writes whatever is left (after an interrupt, the rows done
-// beyond a gap), so a later --resume has only the missing runs to do.
+// beyond a gap), so a later --resume has only the missing runs to do. A row is dropped from
+// memory once written: a sweep holds only the rows that wait for an earlier run (at most about
+// one per worker), so its memory does not grow with the number of runs.
 #pragma once
 
 #include <fstream>
@@ -24,8 +26,10 @@ class SweepOutput {
   // --resume: takes the rows of an existing DIR/summary.csv (and their messages). Throws a
   // DiagramError when the summary was made from other inputs or another sweep file.
   void LoadExisting();
-  bool Done(long run) const { return rows_.count(run) > 0; }
-  long done_count() const { return static_cast<long>(rows_.size()); }
+  bool Done(long run) const;
+  long done_count() const { return done_count_; }
+  // Rows held in memory: done, but waiting for an earlier run before they can be written.
+  size_t pending_rows() const { return rows_.size(); }
 
   // Creates DIR, truncates and starts both files (the rows already loaded are written again).
   void Begin();
@@ -42,14 +46,16 @@ class SweepOutput {
   struct Rows {
     std::string summary, message;
   };
+  void Keep(long run, Rows rows);
   void WriteReady();
   void WriteRows(const Rows& rows);
 
   const SweepFile& sweep_;
   std::string dir_;
   std::function<bool(long)> expected_;
-  std::map<long, Rows> rows_;  // every row known (loaded or done), by run
+  std::map<long, Rows> rows_;  // the rows known (loaded or done) and not yet written, by run
   long next_ = 0;              // the first run whose row is not yet written
+  long done_count_ = 0;        // runs done or loaded, written or not
   std::ofstream summary_, messages_;
 };
 
