@@ -7,7 +7,7 @@ description: >
   same optional uniform noise. Same parameters, inputs and outputs as feedback_path.yaml, so
   either loop takes it in place of that file without other changes:
     wiresim run diagrams/loop_smc.yaml --set feedback.file=feedback_path_transport.yaml
-  (the file name resolves against the loop's directory). Used by tools/sweeps/delay_sweep.sh.
+  (the file name resolves against the loop's directory). Used by diagrams/sweeps/delay_*.yaml.
 
 parameters:
   fb_delay: 0           # s; 0 is a pass-through

@@ -1,5 +1,5 @@
 // docs/reproduction.md: the diagrams it adds run from the command line, and the delay and mass
-// sweeps' numbers (tools/sweeps/*.sh) hold at the bracket the report states. Each run is one
+// studies' numbers (diagrams/sweeps/) hold at the bracket the report states. Each run is one
 // 20 s closed loop of the TWBMR (about 0.1 s of wall time).
 #include <gtest/gtest.h>
 
@@ -24,7 +24,7 @@ struct Loop {
   ScopeData scope;
 };
 
-// One 20 s run of diagrams/loop_CTRL.yaml, as tools/sweeps/*.sh runs it.
+// One 20 s run of diagrams/loop_CTRL.yaml, with the settings of diagrams/sweeps/delay_*.yaml.
 Loop RunLoop(const std::string& ctrl, const std::string& sets) {
   std::string dir = TempDir();
   auto r = RunCli("run '" + SourceDir() + "/diagrams/loop_" + ctrl + ".yaml' -o '" + dir +
@@ -65,7 +65,7 @@ TEST(ReproductionTest, TransportDelayFeedbackPathRunsInBothLoops) {
     ASSERT_EQ(pade.exit_status, 0) << pade.err;
     ASSERT_EQ(zero.exit_status, 0) << zero.err;
     EXPECT_NEAR(zero.scope.Column("x").back(), pade.scope.Column("x").back(), 1e-6) << ctrl;
-    // 20 ms of true delay: both stay up and settle (the sweep's limit is 23.1 ms with the step).
+    // 20 ms of true delay: both stay up and settle (the sweep's limit is 23.5 ms with the step).
     Loop d = RunLoop(ctrl, transport + "--set fb_delay=0.02");
     ASSERT_EQ(d.exit_status, 0) << d.err;
     EXPECT_TRUE(Tolerates(d)) << ctrl;
@@ -74,7 +74,8 @@ TEST(ReproductionTest, TransportDelayFeedbackPathRunsInBothLoops) {
 
 TEST(ReproductionTest, SmcPadeDelayLimitWithTheStepIsInTheReportedBracket) {
   // docs/reproduction.md: the SMC tolerates a Pade delay of 23.1 ms with the 1 m step, not
-  // 23.8 ms (the singular-gain Stop ends the run near t = 2.7 s).
+  // 23.8 ms (the singular-gain Stop ends the run early); the sweep's 0.5 ms grid puts the limit
+  // between 23.5 and 24.0 ms, inside that bracket.
   Loop below = RunLoop("smc", "--set fb_delay=0.0231");
   Loop above = RunLoop("smc", "--set fb_delay=0.0238");
   ASSERT_EQ(below.exit_status, 0) << below.err;

@@ -35,6 +35,23 @@ std::string RunArguments(const SweepFile& sweep, long i) {
   return args;
 }
 
+// The run's numeric `set` and grid values by name, for metric arguments such as x_step.
+Workspace RunNames(const SweepFile& sweep, long i) {
+  Workspace ws;
+  auto define = [&ws](const std::string& name, const YNode& value) {
+    if (value.is_scalar() && name.find('.') == std::string::npos) {
+      try {
+        ws.Define(name, Value(std::stod(value.scalar())), value.loc());
+      } catch (const std::invalid_argument&) {
+      }
+    }
+  };
+  const RunPoint point = MakeRunPoint(sweep, i);
+  for (const SweepSet& s : sweep.sets) define(s.name, *s.value);
+  for (size_t k = 0; k < sweep.grid.size(); ++k) define(sweep.grid[k].name, *point.grid_values[k]);
+  return ws;
+}
+
 class PaperStudyAgainstSingleRuns : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PaperStudyAgainstSingleRuns, MetricsEqualThoseOfTheSingleRunsCsv) {
@@ -57,7 +74,8 @@ TEST_P(PaperStudyAgainstSingleRuns, MetricsEqualThoseOfTheSingleRunsCsv) {
       const SweepMetric& m = sweep.metrics[k];
       const testing::ScopeData csv = testing::ReadCsv(out + "/" + m.scope + ".csv");
       std::vector<double> args;
-      for (const YNode& a : m.args) args.push_back(EvaluateValue(a, Workspace{}, m.name).scalar());
+      for (const YNode& a : m.args)
+        args.push_back(EvaluateValue(a, RunNames(sweep, i), m.name).scalar());
       const std::optional<double> single =
           ComputeMetric(m.function, csv.Column("time"), csv.Column(m.column), args);
       ASSERT_EQ(single.has_value(), r.metrics[k].has_value()) << "run " << i << " " << m.name;
@@ -71,8 +89,9 @@ TEST_P(PaperStudyAgainstSingleRuns, MetricsEqualThoseOfTheSingleRunsCsv) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Sweeps, PaperStudyAgainstSingleRuns,
-                         ::testing::Values("delay_pid", "delay_smc", "mass_pid", "mass_smc",
-                                           "noise_pid", "noise_smc"));
+                         ::testing::Values("delay_pid_step", "delay_pid_regulation",
+                                           "delay_smc_step", "delay_smc_regulation", "mass_pid",
+                                           "mass_smc", "noise_pid", "noise_smc"));
 
 }  // namespace
 }  // namespace wiresim

@@ -53,8 +53,9 @@ TEST_P(PaperStudyRebind, SameRowsAsCompilingEveryRun) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Sweeps, PaperStudyRebind,
-                         ::testing::Values("delay_pid", "delay_smc", "mass_pid", "mass_smc",
-                                           "noise_pid", "noise_smc"));
+                         ::testing::Values("delay_pid_step", "delay_pid_regulation",
+                                           "delay_smc_step", "delay_smc_regulation", "mass_pid",
+                                           "mass_smc", "noise_pid", "noise_smc"));
 
 // A name reaches blocks through the top-level workspace, a subsystem's parameter mapping, an
 // Fcn's expression and a block parameter: y = 2 k + 3 (k + 1) + g, g the gain.
