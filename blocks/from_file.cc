@@ -31,6 +31,7 @@ class FromFile : public Block {
     const std::filesystem::path base = std::filesystem::path(p.diagram_path()).parent_path();
     const std::string what = "FromFile '" + p.block_name() + "'";
     CsvTable table = ReadCsvTable((base / rel).lexically_normal().string(), what);
+    p.NoteFileRead(table.path);
     linear_ = p.Text("interpolation") == "linear";
     hold_ = p.Text("extrapolation") == "hold";
     const std::string& time_name = p.Text("time_column");

@@ -348,6 +348,7 @@ class Flattener {
 
     BlockParams bp(full_name, &ws);
     bp.set_diagram_path(file.path);
+    bp.set_files_read(&out_->files_read);
     for (const ParamSpec& spec : info->params)
       EvaluateParam(spec, params, entry, full_name, ws, &bp);
     FlatBlock fb;

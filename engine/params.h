@@ -1,6 +1,7 @@
 // Block parameters: what a block type declares it accepts, and the evaluated values it gets.
 #pragma once
 
+#include <algorithm>
 #include <map>
 #include <optional>
 #include <string>
@@ -58,6 +59,15 @@ class BlockParams {
   // The workspace of the diagram file that holds the block (Fcn evaluates names in it). It lives
   // only while the block is being constructed: copy what you need, keep no pointer.
   const Workspace& workspace() const { return *workspace_; }
+  // A block that reads a file of its own (FromFile's CSV) names it here, so that run.yaml
+  // lists it with its SHA-256 among the files the run read (diagram-format.md). `path` as
+  // the block opened it (relative to the working directory, like the diagram paths).
+  void NoteFileRead(const std::string& path) const {
+    if (files_read_ != nullptr &&
+        std::find(files_read_->begin(), files_read_->end(), path) == files_read_->end())
+      files_read_->push_back(path);
+  }
+  void set_files_read(std::vector<std::string>* files_read) { files_read_ = files_read; }
 
   double Scalar(const std::string& name) const;
   int Integer(const std::string& name) const;
@@ -85,6 +95,7 @@ class BlockParams {
   [[noreturn]] void Missing(const std::string& name) const;
 
   std::string block_name_;
+  std::vector<std::string>* files_read_ = nullptr;  // the flattened diagram's list
   std::string diagram_path_;
   const Workspace* workspace_ = nullptr;
   std::map<std::string, Value> numeric_;

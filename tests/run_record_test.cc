@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -119,6 +120,29 @@ connections:
   YAML::Node rec = YAML::LoadFile(dir + "/out/run.yaml");
   EXPECT_EQ(rec["exit_status"].as<int>(), 1);
   EXPECT_NE(rec["failure"].as<std::string>().find("algebraic loop"), std::string::npos);
+}
+
+// diagram-format.md: run.yaml holds a SHA-256 of every file the run read, and a FromFile's CSV
+// is one: a CSV and its run.yaml must say exactly how it was made, data included.
+TEST(RunRecord, HashesTheCsvAFromFileBlockRead) {
+  std::string dir = testing::TempDir();
+  std::filesystem::create_directories(dir + "/data");
+  std::ofstream(dir + "/data/u.csv") << "time,u\n0,0\n1,2\n2,4\n";
+  std::ofstream(dir + "/d.yaml") << R"(wiresim: 1
+simulation: {stop_time: 2}
+blocks:
+  u: {type: FromFile, file: data/u.csv}
+  scope: {type: Scope, inputs: [u]}
+connections:
+  - u -> scope.u
+)";
+  auto r = RunCli("run d.yaml -o out --quiet", dir);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  YAML::Node rec = YAML::LoadFile(dir + "/out/run.yaml");
+  ASSERT_EQ(rec["files"].size(), 2u) << ReadAll(dir + "/out/run.yaml");
+  EXPECT_EQ(rec["files"][0]["path"].as<std::string>(), "d.yaml");
+  EXPECT_EQ(rec["files"][1]["path"].as<std::string>(), "data/u.csv");
+  EXPECT_EQ(rec["files"][1]["sha256"].as<std::string>(), Sha256sum(dir + "/data/u.csv"));
 }
 
 }  // namespace
