@@ -250,12 +250,12 @@ endif()
 
 if(WIRESIM_FUZZ)
   # tools/fuzz/run_fuzz.sh builds and runs it; tools/fuzz/make_corpus.sh makes its seeds.
-  add_executable(diagram_fuzzer tools/fuzz/diagram_fuzzer.cc)
+  add_executable(diagram_fuzzer tools/fuzz/diagram_fuzzer.cc tools/cli/inspect_text.cc)
   target_link_libraries(diagram_fuzzer PRIVATE wiresim_blocks wiresim_engine)
   target_compile_definitions(diagram_fuzzer PRIVATE WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_options(diagram_fuzzer PRIVATE -fsanitize=fuzzer)
   # The run phase too: compile, then run for a bounded amount of work (tools/fuzz/run_fuzzer.cc).
-  add_executable(run_fuzzer tools/fuzz/run_fuzzer.cc)
+  add_executable(run_fuzzer tools/fuzz/run_fuzzer.cc tools/cli/inspect_text.cc)
   target_link_libraries(run_fuzzer PRIVATE wiresim_blocks wiresim_engine)
   target_compile_definitions(run_fuzzer PRIVATE WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_options(run_fuzzer PRIVATE -fsanitize=fuzzer)
@@ -263,7 +263,8 @@ endif()
 # The fuzz regression corpus, replayed through the run-phase target without libFuzzer in every
 # build with tests (tools/fuzz/corpus/: each input a crash, hang or wrong answer once found).
 if(WIRESIM_BUILD_TESTS AND NOT WIRESIM_FUZZ)
-  add_executable(fuzz_replay tools/fuzz/run_fuzzer.cc tools/fuzz/replay_main.cc)
+  add_executable(fuzz_replay tools/fuzz/run_fuzzer.cc tools/fuzz/replay_main.cc
+                 tools/cli/inspect_text.cc)
   target_link_libraries(fuzz_replay PRIVATE wiresim_blocks wiresim_engine)
   target_compile_definitions(fuzz_replay PRIVATE WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   add_test(NAME Fuzz.ReplayRegressionCorpus

@@ -41,8 +41,6 @@ int Schema(bool sweep);
 int Plot(const std::string& dir);
 // DIR/report.html: the diagram, every Scope as a zoomable plot, run.yaml and events.csv.
 int Report(const std::string& dir, const std::string& diagram);
-// The compiled diagram as Graphviz DOT (`wiresim graph`).
-std::string DiagramDot(const CompiledDiagram& cd);
 
 struct SweepArgs {
   std::string sweep;

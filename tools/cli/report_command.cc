@@ -16,6 +16,7 @@
 #include "engine/compiler.h"
 #include "engine/value.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/inspect_text.h"
 #include "tools/cli/run_outputs.h"
 #include "tools/cli/web_assets.h"
 

@@ -17,8 +17,6 @@
 //
 // The same file is built without libFuzzer into fuzz_replay (replay_main.cc), which replays the
 // regression corpus tools/fuzz/corpus/ in the normal test suite.
-#include <unistd.h>
-
 #include <algorithm>
 #include <csignal>
 #include <cstdint>
@@ -31,6 +29,7 @@
 #include "engine/compiler.h"
 #include "engine/diagnostics.h"
 #include "engine/simulator.h"
+#include "tools/fuzz/fuzz_input.h"
 
 namespace {
 
@@ -41,28 +40,6 @@ constexpr long kMaxPasses = 20000;         // passes of the event loop
 
 std::string g_dir;   // scratch directory
 std::string g_path;  // where each input is written
-
-void CopyDiagrams(const std::filesystem::path& from) {
-  std::error_code ec;
-  for (const auto& entry : std::filesystem::directory_iterator(from, ec)) {
-    if (entry.path().extension() != ".yaml") continue;
-    std::filesystem::copy_file(entry.path(), std::filesystem::path(g_dir) / entry.path().filename(),
-                               std::filesystem::copy_options::overwrite_existing, ec);
-  }
-}
-
-std::vector<std::string> SetLines(const std::string& text) {
-  std::vector<std::string> sets;
-  size_t pos = 0;
-  while (text.compare(pos, 5, "#set ") == 0) {
-    size_t end = text.find('\n', pos);
-    sets.push_back(
-        text.substr(pos + 5, end == std::string::npos ? std::string::npos : end - pos - 5));
-    if (end == std::string::npos) break;
-    pos = end + 1;
-  }
-  return sets;
-}
 
 // Cuts the run to a bounded span and row count; keeps everything else as the input wrote it.
 void BoundTheRun(wiresim::SimulationSettings& s) {
@@ -96,31 +73,20 @@ void RunBounded(wiresim::CompiledDiagram& cd) {
 }  // namespace
 
 extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
-  // In the system's temporary directory ($TMPDIR honoured), removed at exit.
-  std::string tmpl = (std::filesystem::temp_directory_path() / "wiresim-run-fuzz-XXXXXX").string();
-  if (mkdtemp(tmpl.data()) == nullptr) std::abort();
-  g_dir = tmpl;
-  CopyDiagrams(std::filesystem::path(WIRESIM_SOURCE_DIR) / "diagrams");
+  g_dir = wiresim::fuzz::MakeScratchDir("wiresim-run-fuzz",
+                                        std::filesystem::path(WIRESIM_SOURCE_DIR) / "diagrams");
   g_path = g_dir + "/input.yaml";
-  std::atexit([] {
-    std::error_code ec;
-    std::filesystem::remove_all(g_dir, ec);
-  });
   return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string text(reinterpret_cast<const char*>(data), size);
   wiresim::CompileOptions options;
-  options.sets = SetLines(text);
-  {
-    std::ofstream out(g_path, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out) std::abort();
-  }
+  options.sets = wiresim::fuzz::SetLines(text);
+  wiresim::fuzz::WriteInput(g_path, text);
   try {
     auto cd = wiresim::CompileDiagramFile(g_path, options);
-    (void)cd->StateNames();
+    wiresim::fuzz::InspectLikeTheCli(*cd, g_path);  // what `check` and `graph` print
     RunBounded(*cd);
   } catch (const wiresim::DiagramError& e) {
     // Expected for a bad diagram; formatting the message must work too.
