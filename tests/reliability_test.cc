@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -95,11 +96,12 @@ int Wait(const Child& c) {
   return status;
 }
 
-// Waits (up to 20 s) until `path` exists and is not empty.
-bool WaitForFile(const std::string& path) {
+// Waits (up to 20 s) until `path` holds more than `min_bytes` bytes.
+bool WaitForFile(const std::string& path, std::uintmax_t min_bytes = 0) {
   for (int i = 0; i < 2000; ++i) {
     std::error_code ec;
-    if (std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) > 0) return true;
+    if (std::filesystem::exists(path, ec) && std::filesystem::file_size(path, ec) > min_bytes)
+      return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return false;
@@ -337,7 +339,9 @@ TEST(RunRecordOfFailures, AnInterruptedRunWritesItsRecordWithItsStatistics) {
   std::string dir = TempDir();
   std::string out = dir + "/out";
   Child run = Start({"run", "-q", Write(dir, "long.yaml", kLong), "-o", out});
-  ASSERT_TRUE(WaitForFile(out + "/.scope.csv.partial"));
+  // Rows past the header: the run has taken steps (the header alone is written before the
+  // first step, and a signal then found steps = 0 on a loaded machine).
+  ASSERT_TRUE(WaitForFile(out + "/.scope.csv.partial", 64));
   ::kill(run.pid, SIGINT);
   int status = Wait(run);
   ASSERT_TRUE(WIFEXITED(status));
