@@ -56,6 +56,9 @@ py::dict Sweep(const std::string& path, int jobs, const std::string& output_dir)
   PythonSignals signals;
   ExecuteOptions options;
   options.jobs = jobs;
+  // As `wiresim sweep`: each worker thread compiles the diagram once and re-binds it per run
+  // (SweepWorker, engine/rebind.h), which the summary does not show but the run time does.
+  options.rebind = true;
   options.interrupt = signals.flag();
   options.tick = [&signals] { signals.Check(); };
   {

@@ -1,5 +1,6 @@
 // `wiresim.sweep(...)`'s native part: the engine's sweep runner (the one `wiresim sweep` uses)
-// on worker threads, with the GIL released while the runs go on.
+// on worker threads, each compiling the diagram once and re-binding it per run, with the GIL
+// released while the runs go on.
 #pragma once
 
 #include <pybind11/pybind11.h>
