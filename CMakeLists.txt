@@ -74,6 +74,19 @@ target_link_libraries(wiresim_engine PUBLIC Eigen3::Eigen yaml-cpp muparser::mup
                       SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
                       SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 target_link_libraries(wiresim_engine PUBLIC PkgConfig::NETTLE Threads::Threads)  # sweeps
+# KLU, CVODE's sparse direct solver (linear_solver: sparse), when SUNDIALS was built with it:
+# only engine/sparse_linear_solver.cc sees its headers and the macro, so nothing else rebuilds.
+if(TARGET SUNDIALS::sunlinsolklu_shared AND TARGET SUNDIALS::KLU)
+  get_target_property(_wiresim_klu_include SUNDIALS::KLU INTERFACE_INCLUDE_DIRECTORIES)
+  set_property(SOURCE engine/sparse_linear_solver.cc APPEND PROPERTY COMPILE_DEFINITIONS
+               WIRESIM_HAVE_KLU=1)
+  set_property(SOURCE engine/sparse_linear_solver.cc APPEND PROPERTY INCLUDE_DIRECTORIES
+               ${_wiresim_klu_include})
+  target_link_libraries(wiresim_engine PRIVATE $<LINK_ONLY:SUNDIALS::sunlinsolklu_shared>)
+  message(STATUS "SUNDIALS: KLU found (linear_solver: sparse)")
+else()
+  message(STATUS "SUNDIALS: no KLU (linear_solver: sparse unavailable; libsuitesparse-dev)")
+endif()
 
 # The block library: an OBJECT library so that every file's static registration is linked in.
 # A new block is one file in blocks/; this glob picks it up.

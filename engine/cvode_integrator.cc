@@ -7,7 +7,9 @@
 #include <sunlinsol/sunlinsol_band.h>
 #include <sunmatrix/sunmatrix_band.h>
 
+#include "engine/colored_jacobian.h"
 #include "engine/jacobian_structure.h"
+#include "engine/sparse_linear_solver.h"
 
 namespace wiresim {
 
@@ -17,6 +19,18 @@ void Check(int flag, const char* what) {
     throw std::runtime_error(std::string("CVODE: ") + what +
                              " failed: " + CvodeIntegrator::FlagName(flag));
 }
+// What to do instead of a dense Jacobian too large to allocate.
+std::string DenseAdvice(const SimulationSettings& s) {
+  if (s.linear_solver == LinearSolverKind::kDense)
+    return "; choose linear_solver auto (band or sparse from the diagram's structure), or solver "
+           "rk4 or euler";
+  return std::string("; the diagram's structure gives no narrow band") +
+         (HaveSparseSolver() ? " and is too dense for the sparse solver"
+                             : " (and this build has no "
+                               "KLU sparse solver)") +
+         "; choose solver rk4 or euler";
+}
+
 }  // namespace
 
 CvodeIntegrator::CvodeIntegrator(int num_states, int num_roots, const SimulationSettings& s,
@@ -31,6 +45,7 @@ CvodeIntegrator::CvodeIntegrator(int num_states, int num_roots, const Simulation
   Check(CVodeSetErrHandlerFn(mem_, ErrorHandler, this), "CVodeSetErrHandlerFn");
   Check(CVodeSStolerances(mem_, s.rel_tol, s.abs_tol), "CVodeSStolerances");
   Check(CVodeSetLinearSolver(mem_, ls_, a_), "CVodeSetLinearSolver");
+  if (colored_) Check(CVodeSetJacFn(mem_, SparseJacobian), "CVodeSetJacFn");
   Check(CVodeSetMaxNumSteps(mem_, 100000), "CVodeSetMaxNumSteps");
   Check(CVodeSetMaxErrTestFails(mem_, 20), "CVodeSetMaxErrTestFails");
   Check(CVodeSetMaxConvFails(mem_, 50), "CVodeSetMaxConvFails");
@@ -49,11 +64,13 @@ CvodeIntegrator::CvodeIntegrator(int num_states, int num_roots, const Simulation
 // CVODE's band difference-quotient Jacobian then costs ml + mu + 1 right-hand sides, not n.
 // The checks come before anything is allocated: a throwing constructor runs no destructor.
 void CvodeIntegrator::MakeLinearSolver(const SimulationSettings& s) {
-  if (ResolveLinearSolver(s, n_) == LinearSolverKind::kBand) {
+  linear_solver_ = ResolveLinearSolver(s, n_);
+  if (linear_solver_ == LinearSolverKind::kSparse) return MakeSparseLinearSolver(s);
+  if (linear_solver_ == LinearSolverKind::kBand) {
     if (s.jacobian_lower < 0 || s.jacobian_upper < 0)
       throw std::runtime_error(
-          "linear_solver band needs the Jacobian's structure, which an algebraic loop hides; "
-          "use dense");
+          "linear_solver band needs the Jacobian's structure, and the diagram's is too dense to "
+          "derive; use dense");
     MakeContextAndVectors();
     a_ = y_ ? SUNBandMatrix(n_, s.jacobian_upper, s.jacobian_lower, ctx_) : nullptr;
     ls_ = a_ ? SUNLinSol_Band(y_, a_, ctx_) : nullptr;
@@ -61,20 +78,50 @@ void CvodeIntegrator::MakeLinearSolver(const SimulationSettings& s) {
   }
   // The Newton iteration's dense n x n matrix: 100,000 states asked for 80 GB, and SUNDIALS
   // crashed when the allocation failed. Beyond 5,000 states (200 MB) the structure must allow
-  // a band solver, or a fixed-step solver is needed.
-  constexpr int kMaxDenseStates = 5000;
+  // a band or sparse solver, or a fixed-step solver is needed.
   if (n_ > kMaxDenseStates)
     throw std::runtime_error(std::to_string(n_) +
                              " states are too many for bdf and adams "
                              "with the dense linear solver (at most " +
                              std::to_string(kMaxDenseStates) + ": the Jacobian would need " +
-                             std::to_string(static_cast<long>(8.0 * n_ * n_ / 1e6)) +
-                             " MB) and the diagram's structure gives no narrow band; choose "
-                             "solver rk4 or euler");
+                             std::to_string(static_cast<long>(8.0 * n_ * n_ / 1e6)) + " MB)" +
+                             DenseAdvice(s));
   MakeContextAndVectors();
   a_ = y_ ? SUNDenseMatrix(n_, n_, ctx_) : nullptr;
   ls_ = a_ ? SUNLinSol_Dense(y_, a_, ctx_) : nullptr;
 }
+
+// KLU on the pattern of the diagram's structure, its Jacobian by colored differences: a chain
+// or a ring costs 2-3 right-hand sides per Jacobian and O(n) memory, wherever the nonzeros are.
+void CvodeIntegrator::MakeSparseLinearSolver(const SimulationSettings& s) {
+  if (!HaveSparseSolver())
+    throw std::runtime_error(
+        "linear_solver sparse needs CVODE's KLU solver, which this build "
+        "lacks; use band or dense");
+  if (!s.jacobian_pattern || s.jacobian_pattern->n != n_)
+    throw std::runtime_error(
+        "linear_solver sparse needs the Jacobian's structure, and the diagram's is too dense to "
+        "derive; use dense");
+  colored_ = std::make_unique<ColoredJacobian>(s.jacobian_pattern);
+  MakeContextAndVectors();
+  if (y_) MakeSparseSolver(*s.jacobian_pattern, y_, ctx_, &a_, &ls_);
+}
+
+int CvodeIntegrator::SparseJacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix jac,
+                                    void* user, N_Vector /*tmp1*/, N_Vector /*tmp2*/,
+                                    N_Vector tmp3) {
+  auto* self = static_cast<CvodeIntegrator*>(user);
+  double* values = SetSparsePattern(self->colored_->pattern(), jac);
+  if (CVodeGetErrWeights(self->mem_, tmp3) < 0) return -1;
+  sunrealtype h = 0;
+  CVodeGetCurrentStep(self->mem_, &h);
+  return self->colored_->Compute(self->f_, self->f_user_, t, N_VGetArrayPointer(y),
+                                 N_VGetArrayPointer(fy), N_VGetArrayPointer(tmp3), h, values);
+}
+
+long CvodeIntegrator::JacobianRhs() const { return colored_ ? colored_->evaluations() : 0; }
+
+int CvodeIntegrator::jacobian_groups() const { return colored_ ? colored_->groups().count() : 0; }
 
 void CvodeIntegrator::MakeContextAndVectors() {
   if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");

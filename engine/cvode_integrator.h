@@ -1,8 +1,9 @@
-// A thin RAII owner of one CVODE integrator: context, vector, dense or band matrix, linear solver
-// and the integrator memory are created together and freed together.
+// A thin RAII owner of one CVODE integrator: context, vector, dense, band or sparse matrix,
+// linear solver and the integrator memory are created together and freed together.
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 
 #include <cvode/cvode.h>
@@ -14,6 +15,8 @@
 #include "engine/settings.h"
 
 namespace wiresim {
+
+class ColoredJacobian;
 
 class CvodeIntegrator {
  public:
@@ -47,10 +50,18 @@ class CvodeIntegrator {
 
   // Totals over every Reset (CVodeReInit resets CVODE's own counters).
   long steps() const { return steps_total_ + Steps(); }
-  long rhs_evaluations() const { return rhs_total_ + Rhs(); }
+  long rhs_evaluations() const { return rhs_total_ + Rhs() + JacobianRhs(); }
+  // The linear solver in use (auto resolved), and for sparse the number of right-hand sides
+  // per Jacobian (its column groups); 0 for dense and band.
+  LinearSolverKind linear_solver() const { return linear_solver_; }
+  int jacobian_groups() const;
 
  private:
   void MakeLinearSolver(const SimulationSettings& s);
+  void MakeSparseLinearSolver(const SimulationSettings& s);
+  long JacobianRhs() const;
+  static int SparseJacobian(sunrealtype t, N_Vector y, N_Vector fy, SUNMatrix jac, void* user,
+                            N_Vector tmp1, N_Vector tmp2, N_Vector tmp3);
   void MakeContextAndVectors();
   long Steps() const;
   long Rhs() const;
@@ -68,6 +79,8 @@ class CvodeIntegrator {
   N_Vector tmp_ = nullptr;
   SUNMatrix a_ = nullptr;
   SUNLinearSolver ls_ = nullptr;
+  LinearSolverKind linear_solver_ = LinearSolverKind::kDense;
+  std::unique_ptr<ColoredJacobian> colored_;  // sparse only: fills the KLU matrix
   void* mem_ = nullptr;
   bool initialized_ = false;
   long steps_total_ = 0, rhs_total_ = 0;

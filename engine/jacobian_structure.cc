@@ -75,15 +75,33 @@ SimulationSettings WithJacobianStructure(SimulationSettings s, const CompiledDia
   const JacobianBand band = ComputeJacobianBand(cd);
   s.jacobian_lower = band.known ? band.lower : -1;
   s.jacobian_upper = band.known ? band.upper : -1;
+  s.jacobian_pattern = nullptr;
+  const bool wanted =
+      s.linear_solver == LinearSolverKind::kSparse || s.linear_solver == LinearSolverKind::kBand ||
+      (s.linear_solver == LinearSolverKind::kAuto && cd.num_states > kDenseAutoStates);
+  if (!s.variable_step() || !wanted) return s;
+  s.jacobian_pattern = ComputeJacobianPattern(cd);
+  if (s.jacobian_pattern) {  // exact sets: never wider than the hulls, and known through loops
+    s.jacobian_lower = s.jacobian_pattern->lower;
+    s.jacobian_upper = s.jacobian_pattern->upper;
+  }
   return s;
 }
 
 LinearSolverKind ResolveLinearSolver(const SimulationSettings& s, int num_states) {
   if (s.linear_solver != LinearSolverKind::kAuto) return s.linear_solver;
-  const bool known = s.jacobian_lower >= 0 && s.jacobian_upper >= 0;
-  if (known && num_states > 200 && 4 * (s.jacobian_lower + s.jacobian_upper + 1) <= num_states)
-    return LinearSolverKind::kBand;
-  return LinearSolverKind::kDense;
+  if (num_states <= kDenseAutoStates) return LinearSolverKind::kDense;
+  const bool band_known = s.jacobian_lower >= 0 && s.jacobian_upper >= 0;
+  const long width = static_cast<long>(s.jacobian_lower) + s.jacobian_upper + 1;
+  const bool narrow = band_known && 4 * width <= num_states;
+  if (s.jacobian_pattern && HaveSparseSolver()) {
+    // A band solver wins while the band is mostly the pattern (no index arithmetic, one DQ
+    // group per band column); KLU once the band would be mostly zeros.
+    if (narrow && static_cast<long>(num_states) * width <= 4 * s.jacobian_pattern->nnz())
+      return LinearSolverKind::kBand;
+    return LinearSolverKind::kSparse;
+  }
+  return narrow ? LinearSolverKind::kBand : LinearSolverKind::kDense;
 }
 
 }  // namespace wiresim

@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "engine/expression.h"
+#include "engine/sparse_linear_solver.h"
 #include "engine/yaml_tree.h"
 
 namespace wiresim {
@@ -133,9 +134,17 @@ SimulationSettings ReadSimulationSettings(const YNode* node, const Workspace& ws
         s.linear_solver = LinearSolverKind::kDense;
       } else if (v == "band") {
         s.linear_solver = LinearSolverKind::kBand;
+      } else if (v == "sparse") {
+        if (!HaveSparseSolver())
+          throw DiagramError(value.loc(),
+                             "linear_solver 'sparse' needs CVODE's KLU solver, which this build "
+                             "lacks (install libsuitesparse-dev and rebuild SUNDIALS with "
+                             "tools/build_sundials.sh); use 'band' or 'dense'");
+        s.linear_solver = LinearSolverKind::kSparse;
       } else {
-        throw DiagramError(value.loc(), "linear_solver must be 'auto', 'dense' or 'band', not " +
-                                            value.KindName());
+        throw DiagramError(
+            value.loc(),
+            "linear_solver must be 'auto', 'dense', 'band' or 'sparse', not " + value.KindName());
       }
     } else if (k == "max_consecutive_zero_crossings") {
       double n = positive(number());

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <limits>
+#include <memory>
 #include <string>
 
 #include "engine/diagnostics.h"
@@ -10,11 +11,12 @@ namespace wiresim {
 
 class Workspace;
 class YNode;
+struct JacobianPattern;
 
 enum class SolverKind { kBdf, kAdams, kRk4, kEuler };
 enum class LoopPolicy { kSolve, kError };
 // The Newton iteration's linear solver under bdf and adams (engine/jacobian_structure.h).
-enum class LinearSolverKind { kAuto, kDense, kBand };
+enum class LinearSolverKind { kAuto, kDense, kBand, kSparse };
 
 struct SimulationSettings {
   double start_time = 0;
@@ -34,6 +36,9 @@ struct SimulationSettings {
   // The Jacobian's lower and upper bandwidths from the diagram's structure, filled in by
   // WithJacobianStructure (engine/jacobian_structure.h) before the run; -1: not known.
   int jacobian_lower = -1, jacobian_upper = -1;
+  // Which entries of the Jacobian may be nonzero (null: not computed or not known), for the
+  // sparse solver's colored differences; filled in by WithJacobianStructure too.
+  std::shared_ptr<const JacobianPattern> jacobian_pattern;
   SourceLoc loc;  // of the simulation mapping, for errors about the settings as a whole
 
   bool variable_step() const { return solver == SolverKind::kBdf || solver == SolverKind::kAdams; }

@@ -82,7 +82,7 @@ TEST(JacobianStructure, BandSolverMatchesDenseAndClosedForm) {
 
 TEST(JacobianStructure, BadLinearSolverIsALocatedError) {
   const std::string e = testing::CompileError(Chain(2, "sparse-ish"));
-  EXPECT_NE(e.find("linear_solver must be 'auto', 'dense' or 'band'"), std::string::npos) << e;
+  EXPECT_NE(e.find("linear_solver must be 'auto', 'dense', 'band' or 'sparse'"), std::string::npos) << e;
   EXPECT_NE(e.find("test.yaml:2:"), std::string::npos) << e;
 }
 

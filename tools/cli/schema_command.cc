@@ -153,7 +153,7 @@ Json SimulationSchema() {
   p["algebraic_loops"] = {{"description", "solve (Newton) or error"}, {"enum", {"solve", "error"}}};
   p["linear_solver"] = {
       {"description", "Newton's linear solver under bdf and adams (default auto)"},
-      {"enum", {"auto", "dense", "band"}}};
+      {"enum", {"auto", "dense", "band", "sparse"}}};
   p["max_consecutive_zero_crossings"] = {
       {"description", "zero crossings in a row with no time between that fail the run"},
       {"$ref", "#/$defs/integer"}};
