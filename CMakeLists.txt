@@ -54,6 +54,15 @@ else()
                   "tools/build_sundials.sh builds it (tools/install_deps.sh calls it).")
 endif()
 find_package(yaml-cpp REQUIRED)
+# muparser: the static archive of tools/build_muparser.sh in .deps/muparser when present (Debian
+# ships only a shared library, built with OpenMP; see "Start-up" below), else the system's.
+set(WIRESIM_MUPARSER_PREFIX "${CMAKE_CURRENT_SOURCE_DIR}/.deps/muparser" CACHE PATH
+    "Prefix of the static muparser built by tools/build_muparser.sh")
+if(EXISTS "${WIRESIM_MUPARSER_PREFIX}/lib/cmake/muparser/muparserConfig.cmake")
+  set(muparser_DIR "${WIRESIM_MUPARSER_PREFIX}/lib/cmake/muparser" CACHE PATH "" FORCE)
+elseif(muparser_DIR MATCHES "^${WIRESIM_MUPARSER_PREFIX}")
+  unset(muparser_DIR CACHE)  # the prefix was removed since the last configure
+endif()
 find_package(muparser REQUIRED)
 find_package(CLI11 QUIET)
 # SHA-256 (engine/sha256.cc) of the files a run read (run.yaml) and of a sweep's inputs
@@ -88,6 +97,57 @@ else()
   message(STATUS "SUNDIALS: no KLU (linear_solver: sparse unavailable; libsuitesparse-dev)")
 endif()
 
+# Start-up (README, "Start-up and the whole process"): every shared library costs a whole
+# process about 0.3-0.45 M instructions of loading and relocation, plus its page faults. So the
+# engine links static archives where there are some: the optimized SUNDIALS (built
+# position-independent), muparser from tools/build_muparser.sh (Debian has no archive of it),
+# and, in executables only (Debian's archives are not position-independent, the Python module
+# keeps the shared libraries), yaml-cpp, nettle and SuiteSparse's KLU. With every C++ library
+# static, the wiresim executable takes the C++ runtime statically too (below) and loads only
+# libc and libm.
+option(WIRESIM_STATIC_DEPS "Link SUNDIALS, muparser, yaml-cpp and nettle from archives" ON)
+if(WIRESIM_STATIC_DEPS)
+  find_library(WIRESIM_YAML_CPP_ARCHIVE NAMES libyaml-cpp.a)
+  find_library(WIRESIM_NETTLE_ARCHIVE NAMES libnettle.a HINTS ${NETTLE_LIBRARY_DIRS})
+  set(_wiresim_in_executable "$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>")
+  foreach(property LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
+    get_target_property(_wiresim_libs wiresim_engine ${property})
+    if(SUNDIALS_DIR MATCHES "^${WIRESIM_SUNDIALS_PREFIX}")
+      list(TRANSFORM _wiresim_libs REPLACE "SUNDIALS::([a-z_]*)_shared" "SUNDIALS::\\1_static")
+    endif()
+    if(WIRESIM_YAML_CPP_ARCHIVE)
+      list(TRANSFORM _wiresim_libs REPLACE "^yaml-cpp$"
+           "$<IF:${_wiresim_in_executable},${WIRESIM_YAML_CPP_ARCHIVE},yaml-cpp>")
+    endif()
+    if(WIRESIM_NETTLE_ARCHIVE)
+      list(TRANSFORM _wiresim_libs REPLACE "^PkgConfig::NETTLE$"
+           "$<IF:${_wiresim_in_executable},${WIRESIM_NETTLE_ARCHIVE},PkgConfig::NETTLE>")
+    endif()
+    set_target_properties(wiresim_engine PROPERTIES ${property} "${_wiresim_libs}")
+  endforeach()
+  if(TARGET SUNDIALS::KLU)  # SuiteSparse's archives (KLU, AMD, COLAMD, BTF), in executables only
+    get_target_property(_wiresim_klu SUNDIALS::KLU INTERFACE_LINK_LIBRARIES)
+    set(_wiresim_klu_libs)
+    foreach(lib IN LISTS _wiresim_klu)
+      string(REGEX REPLACE "\\.so$" ".a" _wiresim_archive "${lib}")
+      if(NOT _wiresim_archive STREQUAL lib AND EXISTS "${_wiresim_archive}")
+        set(lib "$<IF:${_wiresim_in_executable},${_wiresim_archive},${lib}>")
+      endif()
+      list(APPEND _wiresim_klu_libs "${lib}")
+    endforeach()
+    set_target_properties(SUNDIALS::KLU PROPERTIES INTERFACE_LINK_LIBRARIES "${_wiresim_klu_libs}")
+  endif()
+  get_target_property(_wiresim_muparser_type muparser::muparser TYPE)
+  # Not under the sanitizers, whose runtimes replace parts of the C++ runtime (operator new).
+  if(_wiresim_muparser_type STREQUAL "STATIC_LIBRARY" AND WIRESIM_YAML_CPP_ARCHIVE
+     AND NOT WIRESIM_SANITIZE AND NOT WIRESIM_FUZZ AND NOT WIRESIM_TSAN)
+    set(WIRESIM_STATIC_RUNTIME ON)
+  endif()
+  # The archives' headers: those of the imported targets they replace.
+  target_include_directories(wiresim_engine SYSTEM PUBLIC ${NETTLE_INCLUDE_DIRS}
+    $<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>)
+endif()
+
 # The block library: an OBJECT library so that every file's static registration is linked in.
 # A new block is one file in blocks/; this glob picks it up.
 file(GLOB WIRESIM_BLOCK_SOURCES CONFIGURE_DEPENDS blocks/*.cc)
@@ -120,6 +180,9 @@ target_sources(wiresim PRIVATE ${WIRESIM_WEB_CC})
 # `wiresim schema` writes JSON with nlohmann/json (header-only).
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(wiresim PRIVATE nlohmann_json::nlohmann_json)
+if(WIRESIM_STATIC_RUNTIME)  # every C++ library is an archive: no shared C++ runtime either
+  target_link_options(wiresim PRIVATE -static-libstdc++ -static-libgcc)
+endif()
 # `wiresim --version` prints the project's version above.
 target_compile_definitions(wiresim PRIVATE WIRESIM_VERSION="${PROJECT_VERSION}")
 # MPI, optional: `mpirun -n K wiresim sweep` (tools/cli/sweep_mpi.cc) when CMake finds an MPI

@@ -8,29 +8,44 @@
 
 namespace wiresim::kit {
 
-void CheckInfo(const BlockTypeInfo& info) {
-  auto fail = [&](const std::string& what) {
-    throw std::logic_error("block type '" + info.name + "': " + what);
-  };
+namespace {
+
+[[noreturn]] void Fail(const BlockTypeInfo& info, const std::string& what) {
+  throw std::logic_error("block type '" + info.name + "': " + what);
+}
+
+// The checks that cost nothing; registration (at every process start) does only these.
+void CheckShape(const BlockTypeInfo& info) {
   if (info.name.empty() || info.family.empty() || info.description.empty())
-    fail("needs a name, a family and a description");
+    Fail(info, "needs a name, a family and a description");
   std::set<std::string> names;
   for (const ParamSpec& spec : info.params) {
-    if (!names.insert(spec.name).second) fail("parameter '" + spec.name + "' declared twice");
+    if (!names.insert(spec.name).second) Fail(info, "parameter '" + spec.name + "' declared twice");
     if (spec.required && !spec.default_value.empty())
-      fail("required parameter '" + spec.name + "' has a default");
+      Fail(info, "required parameter '" + spec.name + "' has a default");
+  }
+}
+
+}  // namespace
+
+void CheckInfo(const BlockTypeInfo& info) {
+  CheckShape(info);
+  for (const ParamSpec& spec : info.params) {
     if (spec.default_value.empty()) continue;
     try {
       ParseYaml(spec.default_value, "<default of " + spec.name + ">");
     } catch (const DiagramError& e) {
-      fail("the default of '" + spec.name + "' is not YAML: " + e.message());
+      Fail(info, "the default of '" + spec.name + "' is not YAML: " + e.message());
     }
   }
 }
 
 BlockTypeInfo Describe(BlockTypeInfo info, BlockFactory factory) {
   info.factory = std::move(factory);
-  CheckInfo(info);
+  // Parsing every default as YAML here cost 2.9 M instructions at every start of every
+  // process, half of `wiresim --version`; tests/startup_test.cc checks them for every
+  // registered type instead.
+  CheckShape(info);
   return info;
 }
 

@@ -89,9 +89,10 @@ void CheckInfo(const BlockTypeInfo& info);
 
 using BlockFactory = std::function<std::unique_ptr<Block>(const BlockParams&)>;
 
-// `info` with its factory, checked (CheckInfo). The one registration style of blocks/: with a
-// class, Describe<B>(info) makes a new B(params); a type that builds its block from a function
-// (several types of one class, a realisation computed first) passes the function.
+// `info` with its factory, checked (CheckInfo, except the YAML of the defaults, which
+// tests/startup_test.cc checks for every registered type). The one registration style of blocks/:
+// with a class, Describe<B>(info) makes a new B(params); a type that builds its block from a
+// function (several types of one class, a realisation computed first) passes the function.
 BlockTypeInfo Describe(BlockTypeInfo info, BlockFactory factory);
 template <class B>
 BlockTypeInfo Describe(BlockTypeInfo info) {

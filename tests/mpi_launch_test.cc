@@ -33,7 +33,7 @@ TEST(MpiLaunch, TheExecutableLoadsNoMpiLibrary) {
       Shell("LD_TRACE_LOADED_OBJECTS=1 '" + std::string(WIRESIM_BINARY) + "' > '" + dir + "/libs'"),
       0);
   const std::string libs = ReadAll(dir + "/libs");
-  EXPECT_NE(libs.find("libsundials_cvode"), std::string::npos) << libs;  // the list is real
+  EXPECT_NE(libs.find("libc.so"), std::string::npos) << libs;  // the list is real
   for (const char* mpi : {"libmpi", "libopen-rte", "libopen-pal", "libhwloc", "libcrypto"})
     EXPECT_EQ(libs.find(mpi), std::string::npos) << mpi << " in\n" << libs;
 }

@@ -17,7 +17,6 @@ set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 prefix="${1:-$root/.deps/sundials}"
-stamp="$prefix/wiresim-build-stamp"
 
 version="$(dpkg-query -W -f='${Version}' libsundials-dev 2>/dev/null || true)"
 if [ -z "$version" ]; then
@@ -38,43 +37,6 @@ options=(
   -DENABLE_KLU="$klu" -DKLU_INCLUDE_DIR=/usr/include/suitesparse
   -DKLU_LIBRARY_DIR="/usr/lib/$(gcc -print-multiarch)"
 )
-want="sundials $version; ${options[*]}"
-if [ -f "$stamp" ] && [ "$(cat "$stamp")" = "$want" ]; then
-  exit 0  # already built with these options
-fi
-
-# deb-src entries for the suites the binary packages come from, if none is configured.
-if ! apt-cache showsrc sundials 2>/dev/null | grep -q "^Package: sundials"; then
-  echo "build_sundials: adding deb-src entries to the apt sources" >&2
-  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO=sudo
-  list=/etc/apt/sources.list.d/debian-src.sources
-  printf 'Types: deb-src\nURIs: http://deb.debian.org/debian\nSuites: %s\nComponents: main\n%s\n' \
-    "$(. /etc/os-release && echo "$VERSION_CODENAME")" \
-    'Signed-By: /usr/share/keyrings/debian-archive-keyring.gpg' | $SUDO tee "$list" >/dev/null
-  $SUDO apt-get update -qq
-fi
-
-work="$(mktemp -d "${TMPDIR:-/tmp}/sundials-build.XXXXXX")"
-trap 'rm -rf "$work"' EXIT
-echo "build_sundials: building CVODE $version (Release, KLU $klu) into $prefix" >&2
-(cd "$work" && apt-get source -qq "sundials=$version" >"$work/source.log" 2>&1) || {
-  cat "$work/source.log" >&2
-  echo "build_sundials: apt-get source sundials=$version failed" >&2
-  exit 1
-}
-src="$(find "$work" -mindepth 1 -maxdepth 1 -type d -name 'sundials-*' | head -n1)"
-generator=()
-command -v ninja >/dev/null && generator=(-G Ninja)
-cmake -S "$src" -B "$work/build" "${generator[@]}" -DCMAKE_INSTALL_PREFIX="$prefix" \
-  "${options[@]}" >"$work/configure.log" 2>&1 || {
-  cat "$work/configure.log" >&2
-  exit 1
-}
-cmake --build "$work/build" -j"$(nproc)" >"$work/build.log" 2>&1 || {
-  tail -n 40 "$work/build.log" >&2
-  exit 1
-}
-rm -rf "$prefix"
-cmake --install "$work/build" >"$work/install.log" 2>&1 || { cat "$work/install.log" >&2; exit 1; }
-echo "$want" >"$stamp"
-echo "build_sundials: done" >&2
+. "$root/tools/debian_source.sh"
+build_debian_source build_sundials sundials "$version" "$prefix" "CVODE, Release, KLU $klu" \
+  "${options[@]}"

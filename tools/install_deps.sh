@@ -25,3 +25,5 @@ fi
 # unoptimized library with a warning, so a failure here does not stop the build.
 "$(dirname "$0")/build_sundials.sh" ||
   echo "install_deps: warning: the optimized SUNDIALS was not built; using the system library" >&2
+"$(dirname "$0")/build_muparser.sh" ||  # muparser as a static archive (.deps/muparser; start-up)
+  echo "install_deps: warning: the static muparser was not built; using the shared library" >&2
