@@ -113,7 +113,10 @@ if(WIRESIM_STATIC_DEPS)
   foreach(property LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
     get_target_property(_wiresim_libs wiresim_engine ${property})
     if(SUNDIALS_DIR MATCHES "^${WIRESIM_SUNDIALS_PREFIX}")
-      list(TRANSFORM _wiresim_libs REPLACE "SUNDIALS::([a-z_]*)_shared" "SUNDIALS::\\1_static")
+      # Not in a target that sets WIRESIM_SHARED_SUNDIALS: the benchmarks that swap in Debian's
+      # stock library through LD_LIBRARY_PATH (bench/compare_stock.sh).
+      list(TRANSFORM _wiresim_libs REPLACE "SUNDIALS::([a-z_]*)_shared"
+           "$<IF:$<BOOL:$<TARGET_PROPERTY:WIRESIM_SHARED_SUNDIALS>>,SUNDIALS::\\1_shared,SUNDIALS::\\1_static>")
     endif()
     if(WIRESIM_YAML_CPP_ARCHIVE)
       list(TRANSFORM _wiresim_libs REPLACE "^yaml-cpp$"
@@ -308,6 +311,8 @@ if(WIRESIM_BUILD_BENCH)
   find_package(benchmark QUIET)
   if(benchmark_FOUND)
     add_executable(engine_overhead_bench bench/engine_overhead_bench.cc)
+    # bench/compare_stock.sh runs it on Debian's stock CVODE through LD_LIBRARY_PATH.
+    set_target_properties(engine_overhead_bench PROPERTIES WIRESIM_SHARED_SUNDIALS ON)
     target_link_libraries(engine_overhead_bench PRIVATE wiresim_blocks wiresim_engine
                           wiresim_bench_hand_loops benchmark::benchmark)
     target_compile_definitions(engine_overhead_bench PRIVATE
