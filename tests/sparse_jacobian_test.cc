@@ -240,7 +240,7 @@ TEST(SparseJacobian, ColoredDifferencesMatchDenseDifferencesAndTheAnalyticJacobi
   EXPECT_LT(colored.groups().count(), 30);  // about 4 x 4 neighbours per column, not 400
 
   std::vector<double> x(sys.n), fx(sys.n), ewt(sys.n), values(p->nnz());
-  for (int i = 0; i < sys.n; ++i) x[i] = 0.1 * next(20) - 0.95;  // never 0
+  for (int i = 0; i < sys.n; ++i) x[i] = 0.1 * next(20) - 0.95;                 // never 0
   for (int i = 0; i < sys.n; ++i) ewt[i] = 1 / (1e-6 * std::abs(x[i]) + 1e-8);  // CVODE's
   RandomSparseSystem::F(&sys, 0, x.data(), fx.data());
   const double h = 1e-3;
