@@ -1,5 +1,6 @@
 #include "engine/sweep_runner.h"
 
+#include <algorithm>
 #include <new>
 
 #include "engine/compiler.h"
@@ -109,12 +110,22 @@ void SweepRunner::Validate() {
   options.overrides = SetOverrides(sweep_);
   std::unique_ptr<CompiledDiagram> cd = CompileDiagramFile(sweep_.diagram, options);
   ValidateSettings(cd->settings(), cd->settings().loc);
+  const std::vector<std::string> diagrams = cache_->Paths();
+  for (const std::string& f : cd->flat.files_read)
+    if (std::find(diagrams.begin(), diagrams.end(), f) == diagrams.end()) data_files_.push_back(f);
   for (const SweepMetric& m : sweep_.metrics) CheckMetricColumn(m, *cd);
   // The metrics' arguments evaluate over the names of run 0 (every run has the same names).
   if (sweep_.total_runs() > 0) {
     Workspace ws = MetricWorkspace(sweep_, MakeRunPoint(sweep_, 0));
     for (const SweepMetric& m : sweep_.metrics) MetricArgs(m, ws);
   }
+}
+
+std::vector<std::string> SweepRunner::InputPaths() const {
+  std::vector<std::string> paths = cache_->Paths();
+  for (const std::string& f : data_files_)
+    if (std::find(paths.begin(), paths.end(), f) == paths.end()) paths.push_back(f);
+  return paths;
 }
 
 RunResult SweepRunner::Run(long run, const volatile std::sig_atomic_t* interrupt,

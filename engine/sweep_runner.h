@@ -55,6 +55,9 @@ class SweepRunner {
 
   const SweepFile& sweep() const { return sweep_; }
   const std::shared_ptr<DiagramFileCache>& cache() const { return cache_; }
+  // The files DIR/inputs.sha256 lists after the sweep file: every diagram file read so far,
+  // then the data files blocks read (FromFile's CSV) in the diagram with `set` applied.
+  std::vector<std::string> InputPaths() const;
 
  private:
   void ComputeMetrics(const RunPoint& point, const ScopeData& data, RunResult* r) const;
@@ -62,6 +65,7 @@ class SweepRunner {
 
   const SweepFile& sweep_;
   std::shared_ptr<DiagramFileCache> cache_;
+  std::vector<std::string> data_files_;  // found by Validate()
 };
 
 // The summary's header line and a run's row (each ending in a newline).

@@ -215,6 +215,38 @@ TEST(SweepCli, ResumeKeepsTheRowsAndRunsTheRestAndRefusesChangedInputs) {
   EXPECT_EQ(ReadAll(dir + "/part/summary.csv"), full);
 }
 
+// inputs.sha256 holds the CSV a FromFile block reads: a sweep made from other data is not
+// resumed into.
+TEST(SweepCli, ResumeRefusesAChangedDataFile) {
+  std::string dir = TempDir();
+  Write(dir, "u.csv", "time,u\n0,1\n1,2\n");
+  Write(dir, "lag.yaml", R"(wiresim: 1
+parameters: {k: 1}
+simulation: {stop_time: 1}
+blocks:
+  u: {type: FromFile, file: u.csv}
+  g: {type: Gain, gain: k}
+  scope: {type: Scope, inputs: [y]}
+connections:
+  - u -> g
+  - g -> scope.y
+)");
+  Write(dir, "sweep.yaml",
+        "wiresim_sweep: 1\ndiagram: lag.yaml\ngrid: {k: [1, 2]}\nmetrics: {y: final(scope.y)}\n");
+  auto r = RunCli("sweep sweep.yaml -o out -q", dir);
+  ASSERT_EQ(r.exit_status, 0) << r.err;
+  EXPECT_NE(ReadAll(dir + "/out/inputs.sha256").find("  u.csv\n"), std::string::npos);
+  const std::string summary = ReadAll(dir + "/out/summary.csv");
+  ASSERT_EQ(RunCli("sweep sweep.yaml -o out -q --resume", dir).exit_status, 0);
+
+  Write(dir, "u.csv", "time,u\n0,1\n1,3\n");
+  r = RunCli("sweep sweep.yaml -o out -q --resume", dir);
+  EXPECT_EQ(r.exit_status, 2);
+  EXPECT_NE(r.err.find("'u.csv' is not what the summary was made from"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(ReadAll(dir + "/out/summary.csv"), summary);
+}
+
 }  // namespace
 }  // namespace wiresim
 

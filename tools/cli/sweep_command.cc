@@ -118,7 +118,7 @@ int SweepOnRank(const SweepArgs& args, const MpiWorld& mpi, long shard, long sha
     SweepOutput output(sweep, args.output_dir, expected);
     if (args.resume) output.LoadExisting();
     output.Begin();
-    WriteInputDigests(args.output_dir, sweep.path, runner.cache()->Paths());
+    WriteInputDigests(args.output_dir, sweep.path, runner.InputPaths());
 
     std::vector<long> todo;
     for (long i = 0; i < sweep.total_runs(); ++i)
@@ -151,7 +151,7 @@ int SweepOnRank(const SweepArgs& args, const MpiWorld& mpi, long shard, long sha
     }
     output.Finish();
     // Diagram files a run's values named (a grid over a subsystem's file) were read too.
-    WriteInputDigests(args.output_dir, sweep.path, runner.cache()->Paths());
+    WriteInputDigests(args.output_dir, sweep.path, runner.InputPaths());
     if (bar) progress.Clear();
     if (!complete) {
       std::cerr << "wiresim: sweep interrupted; " << args.output_dir
