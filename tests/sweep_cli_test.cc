@@ -272,7 +272,10 @@ TEST(SweepCli, InterruptLeavesCompleteRowsAndResumeFinishesTheSameSummary) {
   Write(dir, "s.yaml",
         "wiresim_sweep: 1\ndiagram: osc.yaml\ngrid: {w: {from: 9, to: 11, count: 400}}\n"
         "metrics: {peak: max_abs(scope.y)}\n");
-  const std::string cmd = "'" + std::string(WIRESIM_BINARY) + "' sweep s.yaml -q --jobs 2 ";
+  // Appended, not one operator+ chain from a literal: GCC 12 warns falsely (-Wrestrict).
+  std::string cmd = "'";
+  cmd += WIRESIM_BINARY;
+  cmd += "' sweep s.yaml -q --jobs 2 ";
   // Started in the background and interrupted once it has written a few rows (not after a
   // fixed time: a fast machine finished 40 runs in 0.3 s, a loaded one had not started).
   const std::string script =
