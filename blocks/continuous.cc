@@ -84,11 +84,11 @@ class LinearSystemBlock : public Block {
     if (n > 0) DeclareContinuousStates(n, IndexedNames("x", n));
   }
 
-  void Start(Context& ctx) override {
+  void Start(Context& ctx) const override {
     if (num_states_declared() > 0) AsVector(ctx.mutable_state()) = initial_;
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     VecMap y = AsVector(ctx.output(0));
     if (num_states_declared() > 0) {
       y.noalias() = sys_.C * AsVector(ctx.state());
@@ -99,7 +99,7 @@ class LinearSystemBlock : public Block {
     if (feedthrough_) y.noalias() += sys_.D * AsVector(ctx.input(0));
   }
 
-  void CalcDerivatives(Context& ctx) override {
+  void CalcDerivatives(Context& ctx) const override {
     VecMap xdot = AsVector(ctx.derivatives());
     xdot.noalias() = sys_.A * AsVector(ctx.state());
     xdot.noalias() += sys_.B * AsVector(ctx.input(0));
@@ -321,32 +321,37 @@ class Integrator : public Block {
     reset_width_ = reset_port_ >= 0 ? inputs()[reset_port_].width : 0;
     limit_zcs_ = locate_ ? 2 * width_ : 0;
     DeclareZeroCrossings(limit_zcs_ + (locate_reset_ ? reset_width_ : 0));
-    mode_.assign(width_, Mode::kFree);
-    offset_.assign(width_, 0.0);
-    held_.assign(width_, false);
   }
 
-  void Start(Context& ctx) override {
+  std::unique_ptr<BlockRunData> NewRunData() const override {
+    auto run = std::make_unique<Run>();
+    run->reset = reset_;
+    return run;
+  }
+
+  void Start(Context& ctx) const override {
     std::span<double> x = ctx.mutable_state();
     for (int i = 0; i < width_; ++i)
       x[i] = std::clamp(scalar_initial_ ? initial_[0] : initial_[i], lower_, upper_);
-    std::fill(mode_.begin(), mode_.end(), Mode::kFree);
-    std::fill(offset_.begin(), offset_.end(), 0.0);
-    std::fill(held_.begin(), held_.end(), false);
-    reset_.Start(reset_width_);
+    Run& r = ctx.data<Run>();
+    r.mode.assign(width_, Mode::kFree);
+    r.offset.assign(width_, 0.0);
+    r.held.assign(width_, false);
+    r.reset.Start(reset_width_);
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<const double> x = ctx.state();
     std::span<double> y = ctx.output(0);
+    const Run& r = ctx.data<Run>();
     for (int i = 0; i < width_; ++i) {
-      const double xi = x[i] - offset_[i];
+      const double xi = x[i] - r.offset[i];
       if (!locate_) {
         y[i] = limited_ ? std::clamp(xi, lower_, upper_) : xi;
-      } else if (mode_[i] == Mode::kFree) {
+      } else if (r.mode[i] == Mode::kFree) {
         y[i] = xi;  // as is, smooth: the crossing is located
       } else {
-        y[i] = mode_[i] == Mode::kUpper ? upper_ : lower_;
+        y[i] = r.mode[i] == Mode::kUpper ? upper_ : lower_;
       }
     }
     if (state_port_ >= 0) std::copy(y.begin(), y.end(), ctx.output(state_port_).begin());
@@ -355,13 +360,14 @@ class Integrator : public Block {
   // Never a function of the state's value, only of the mode: a derivative that switches on x
   // gives the solver a finite-difference Jacobian of u / (tiny), which it keeps for many steps
   // and which then freezes the state.
-  void CalcDerivatives(Context& ctx) override {
+  void CalcDerivatives(Context& ctx) const override {
     std::span<const double> u = ctx.input(0);
     std::span<double> xdot = ctx.derivatives();
+    const Run& r = ctx.data<Run>();
     const bool broadcast = u.size() == 1;
     for (int i = 0; i < width_; ++i) {
-      const double ui = held_[i] ? 0 : u[broadcast ? 0 : i];  // held by a level reset
-      switch (mode_[i]) {
+      const double ui = r.held[i] ? 0 : u[broadcast ? 0 : i];  // held by a level reset
+      switch (r.mode[i]) {
         case Mode::kFree:
           xdot[i] = ui;
           break;
@@ -376,7 +382,7 @@ class Integrator : public Block {
     }
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
     if (locate_reset_) {
       std::span<const double> r = ctx.input(reset_port_);
       std::copy(r.begin(), r.end(), g.begin() + limit_zcs_);
@@ -384,21 +390,22 @@ class Integrator : public Block {
     if (locate_) LimitCrossings(ctx, g);
   }
 
-  bool UpdateModes(Context& ctx) override {
+  bool UpdateModes(Context& ctx) const override {
     bool changed = limited_ && UpdateLimitModes(ctx);
     if (reset_.active()) changed = ResetAtMajorStep(ctx) || changed;
     return changed;
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
     if (locate_) HandleLimitCrossings(ctx, directions);
     if (!locate_reset_) return;
     std::span<double> x = ctx.mutable_state();
+    Run& r = ctx.data<Run>();
     for (int j = 0; j < reset_width_; ++j) {
-      if (!reset_.CrossingFires(j, directions[limit_zcs_ + j], ctx.time())) continue;
+      if (!r.reset.CrossingFires(j, directions[limit_zcs_ + j], ctx.time())) continue;
       ForEachResetElement(j, [&](int i) {
-        x[i] = Target(ctx, i) + offset_[i];
-        mode_[i] = Mode::kFree;
+        x[i] = Target(ctx, i) + r.offset[i];
+        r.mode[i] = Mode::kFree;
       });
       ctx.ReportEvent("reset", ResetDetail(ctx, j));
     }
@@ -406,6 +413,13 @@ class Integrator : public Block {
 
  private:
   enum class Mode : char { kFree, kUpper, kLower };
+
+  struct Run : BlockRunData {
+    std::vector<Mode> mode;      // per element
+    std::vector<double> offset;  // integrated state minus the block's state, per element
+    std::vector<bool> held;      // per element: held by a level reset
+    IntegratorReset reset;       // the reset signal's last signs and crossings
+  };
 
   // Calls f(i) for every state element that reset element j resets (all, for a scalar reset).
   template <class F>
@@ -435,37 +449,39 @@ class Integrator : public Block {
   // At a major step: edges the crossings did not locate (a reset input that jumps at a time
   // event, or zero_crossing: false), and level holds, applied through the offset (the block
   // cannot write its states here; the engine re-initialises the solver on a mode change).
-  bool ResetAtMajorStep(Context& ctx) {
+  bool ResetAtMajorStep(const Context& ctx) const {
     std::span<const double> r = ctx.input(reset_port_);
     std::span<const double> x = ctx.state();
+    Run& run = ctx.data<Run>();
     bool changed = false;
     for (int j = 0; j < reset_width_; ++j) {
       const bool level = reset_.kind() == IntegratorReset::Kind::kLevel;
-      const bool fire = level ? r[j] != 0 : reset_.ChangeFires(j, r[j], ctx.time());
-      if (fire && !(level && held_[reset_width_ == 1 ? 0 : j]))
+      const bool fire = level ? r[j] != 0 : run.reset.ChangeFires(j, r[j], ctx.time());
+      if (fire && !(level && run.held[reset_width_ == 1 ? 0 : j]))
         ctx.ReportEvent("reset", ResetDetail(ctx, j));
       ForEachResetElement(j, [&](int i) {
-        if (level && held_[i] != fire) {
-          held_[i] = fire;
+        if (level && run.held[i] != fire) {
+          run.held[i] = fire;
           changed = true;
         }
         if (!fire) return;
         const double offset = x[i] - Target(ctx, i);
-        if (offset != offset_[i] || mode_[i] != Mode::kFree) changed = true;
-        offset_[i] = offset;
-        mode_[i] = Mode::kFree;
+        if (offset != run.offset[i] || run.mode[i] != Mode::kFree) changed = true;
+        run.offset[i] = offset;
+        run.mode[i] = Mode::kFree;
       });
     }
     return changed;
   }
 
-  void LimitCrossings(Context& ctx, std::span<double> g) {
+  void LimitCrossings(const Context& ctx, std::span<double> g) const {
     std::span<const double> x = ctx.state();
+    const Run& r = ctx.data<Run>();
     std::span<const double> u = ctx.input(0);
     const bool broadcast = u.size() == 1;
     for (int i = 0; i < width_; ++i) {
-      if (mode_[i] == Mode::kFree) {
-        const double xi = x[i] - offset_[i];
+      if (r.mode[i] == Mode::kFree) {
+        const double xi = x[i] - r.offset[i];
         g[2 * i] = std::isfinite(upper_) ? xi - upper_ : -1;
         g[2 * i + 1] = std::isfinite(lower_) ? xi - lower_ : 1;
       } else {
@@ -479,57 +495,59 @@ class Integrator : public Block {
   // located crossings, the modes follow the state and the input. A state on a limit with an
   // input of exactly zero is held: a free state sitting on its limit gives a ZC function that
   // is zero where the solver restarts, and the solver reports no root there.
-  bool UpdateLimitModes(Context& ctx) {
+  bool UpdateLimitModes(const Context& ctx) const {
     std::span<const double> x = ctx.state();
+    Run& r = ctx.data<Run>();
     std::span<const double> u = ctx.input(0);
     const bool broadcast = u.size() == 1;
     bool changed = false;
     for (int i = 0; i < width_; ++i) {
-      if (mode_[i] != Mode::kFree) {
+      if (r.mode[i] != Mode::kFree) {
         const double ui = u[broadcast ? 0 : i];
-        if ((mode_[i] == Mode::kUpper && ui < 0) || (mode_[i] == Mode::kLower && ui > 0)) {
-          mode_[i] = Mode::kFree;
+        if ((r.mode[i] == Mode::kUpper && ui < 0) || (r.mode[i] == Mode::kLower && ui > 0)) {
+          r.mode[i] = Mode::kFree;
           changed = true;
         }
         continue;
       }
-      const double xi = x[i] - offset_[i];
+      const double xi = x[i] - r.offset[i];
       if (xi > upper_ || xi < lower_) {
-        offset_[i] = x[i] - (xi > upper_ ? upper_ : lower_);
+        r.offset[i] = x[i] - (xi > upper_ ? upper_ : lower_);
         changed = true;
       }
-      const double xc = x[i] - offset_[i];
+      const double xc = x[i] - r.offset[i];
       const double ui = u[broadcast ? 0 : i];
       if (xc >= upper_ && ui >= 0) {
-        mode_[i] = Mode::kUpper;
+        r.mode[i] = Mode::kUpper;
         changed = true;
       } else if (xc <= lower_ && ui <= 0) {
-        mode_[i] = Mode::kLower;
+        r.mode[i] = Mode::kLower;
         changed = true;
       }
     }
     return changed;
   }
 
-  void HandleLimitCrossings(Context& ctx, std::span<const int> directions) {
+  void HandleLimitCrossings(const Context& ctx, std::span<const int> directions) const {
     std::span<double> x = ctx.mutable_state();
+    Run& r = ctx.data<Run>();
     for (int i = 0; i < width_; ++i) {
       const int d_first = directions[2 * i], d_second = directions[2 * i + 1];
-      switch (mode_[i]) {
+      switch (r.mode[i]) {
         case Mode::kFree:
           if (d_first > 0) {
-            mode_[i] = Mode::kUpper;
-            x[i] = upper_ + offset_[i];
+            r.mode[i] = Mode::kUpper;
+            x[i] = upper_ + r.offset[i];
           } else if (d_second < 0) {
-            mode_[i] = Mode::kLower;
-            x[i] = lower_ + offset_[i];
+            r.mode[i] = Mode::kLower;
+            x[i] = lower_ + r.offset[i];
           }
           break;
         case Mode::kUpper:
-          if (d_first < 0) mode_[i] = Mode::kFree;
+          if (d_first < 0) r.mode[i] = Mode::kFree;
           break;
         case Mode::kLower:
-          if (d_first > 0) mode_[i] = Mode::kFree;
+          if (d_first > 0) r.mode[i] = Mode::kFree;
           break;
       }
     }
@@ -541,13 +559,10 @@ class Integrator : public Block {
   bool limited_ = false;
   bool locate_ = false;
   int width_ = 0;
-  std::vector<Mode> mode_;
-  std::vector<double> offset_;  // integrated state minus the block's state, per element
-  IntegratorReset reset_;
+  IntegratorReset reset_;  // the kind of reset (a run's copy keeps its signs)
   bool locate_reset_ = false;
   int reset_port_ = -1, x0_port_ = -1, state_port_ = -1;
   int reset_width_ = 0, limit_zcs_ = 0;
-  std::vector<bool> held_;  // per element: held by a level reset
 };
 
 BlockTypeInfo IntegratorInfo() {
@@ -660,56 +675,58 @@ class Pid : public Block {
     if (locate_) DeclareZeroCrossings(3);
   }
 
-  void Start(Context& ctx) override {
+  void Start(Context& ctx) const override {
     std::span<double> x = ctx.mutable_state();
     x[0] = initial_;
     x[1] = 0;
-    saturation_ = Saturation::kNone;
-    stopped_ = false;
-    crossed_at_ = std::nan("");
+    ctx.data<Run>() = Run{};
   }
 
-  void CalcOutputs(Context& ctx) override {
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
+
+  void CalcOutputs(Context& ctx) const override {
+    const Saturation saturation = ctx.data<Run>().saturation;
     const double v = Unclamped(ctx);
     double y = v;
     if (locate_) {
-      if (saturation_ == Saturation::kUpper) y = upper_;
-      if (saturation_ == Saturation::kLower) y = lower_;
+      if (saturation == Saturation::kUpper) y = upper_;
+      if (saturation == Saturation::kLower) y = lower_;
     } else if (limited_) {
       y = std::clamp(v, lower_, upper_);
     }
     ctx.output(0)[0] = y;
   }
 
-  void CalcDerivatives(Context& ctx) override {
+  void CalcDerivatives(Context& ctx) const override {
     std::span<const double> x = ctx.state();
     std::span<double> xdot = ctx.derivatives();
     const double ie = i_ * IntegralError(ctx);
+    const Run& r = ctx.data<Run>();
     // Never a function of the state's value, only of the modes (see Integrator): located, the
     // integrator is stopped until the release is located; else it follows I e as soon as that
     // turns inwards.
-    if (!stopped_) {
+    if (!r.stopped) {
       xdot[0] = ie;
     } else if (locate_) {
       xdot[0] = 0;
     } else {
-      xdot[0] = saturation_ == Saturation::kUpper ? std::min(ie, 0.0) : std::max(ie, 0.0);
+      xdot[0] = r.saturation == Saturation::kUpper ? std::min(ie, 0.0) : std::max(ie, 0.0);
     }
     xdot[1] = n_ * (d_ * (c_ * ctx.input_scalar(0) - Measured(ctx)) - x[1]);
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
     const double v = Unclamped(ctx);
     g[0] = std::isfinite(upper_) ? v - upper_ : -1;
     g[1] = std::isfinite(lower_) ? v - lower_ : 1;
-    g[2] = saturation_ == Saturation::kNone ? 1 : i_ * IntegralError(ctx);
+    g[2] = ctx.data<Run>().saturation == Saturation::kNone ? 1 : i_ * IntegralError(ctx);
   }
 
   // Modes follow the values at every major step. Exactly on a limit, the integrator decides:
   // saturated when I e pushes outwards or is zero, else not (a ZC function that is zero where
   // the solver restarts is not reported, so the mode must already be the one that follows).
   // A saturated output with I e zero stops the integrator, so a wind-up cannot start unseen.
-  bool UpdateModes(Context& ctx) override {
+  bool UpdateModes(Context& ctx) const override {
     if (!limited_) return false;
     const double v = Unclamped(ctx);
     const double ie = i_ * IntegralError(ctx);
@@ -722,45 +739,53 @@ class Pid : public Block {
     // Right after a located crossing, an output exactly on a limit keeps the saturation the
     // crossing chose, and I e exactly zero keeps the stop it chose (the engine hands such
     // crossings at the start, too).
-    const bool just_crossed = crossed_at_ == ctx.time();
-    if (just_crossed && (v == upper_ || v == lower_)) s = saturation_;
-    const bool keep = just_crossed && ie == 0 && s == saturation_;
-    const bool stopped = keep ? stopped_ : StopFor(s, ie);
-    const bool changed = s != saturation_ || stopped != stopped_;
-    saturation_ = s;
-    stopped_ = stopped;
+    Run& r = ctx.data<Run>();
+    const bool just_crossed = r.crossed_at == ctx.time();
+    if (just_crossed && (v == upper_ || v == lower_)) s = r.saturation;
+    const bool keep = just_crossed && ie == 0 && s == r.saturation;
+    const bool stopped = keep ? r.stopped : StopFor(s, ie);
+    const bool changed = s != r.saturation || stopped != r.stopped;
+    r.saturation = s;
+    r.stopped = stopped;
     return changed;
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
     if (!locate_) return;
-    crossed_at_ = ctx.time();
-    switch (saturation_) {
+    Run& r = ctx.data<Run>();
+    r.crossed_at = ctx.time();
+    switch (r.saturation) {
       case Saturation::kNone:
-        if (directions[0] > 0) saturation_ = Saturation::kUpper;
-        if (directions[1] < 0) saturation_ = Saturation::kLower;
+        if (directions[0] > 0) r.saturation = Saturation::kUpper;
+        if (directions[1] < 0) r.saturation = Saturation::kLower;
         break;
       case Saturation::kUpper:
-        if (directions[0] < 0) saturation_ = Saturation::kNone;
+        if (directions[0] < 0) r.saturation = Saturation::kNone;
         break;
       case Saturation::kLower:
-        if (directions[1] > 0) saturation_ = Saturation::kNone;
+        if (directions[1] > 0) r.saturation = Saturation::kNone;
         break;
     }
     const double ie = i_ * IntegralError(ctx);
-    if (saturation_ == Saturation::kNone) {
-      stopped_ = false;
+    if (r.saturation == Saturation::kNone) {
+      r.stopped = false;
     } else if (directions[2] != 0) {
       // I e crossed zero while saturated: outwards stops the integrator, inwards releases it.
-      const int outwards = saturation_ == Saturation::kUpper ? 1 : -1;
-      stopped_ = directions[2] == outwards;
+      const int outwards = r.saturation == Saturation::kUpper ? 1 : -1;
+      r.stopped = directions[2] == outwards;
     } else {
-      stopped_ = StopFor(saturation_, ie);
+      r.stopped = StopFor(r.saturation, ie);
     }
   }
 
  private:
   enum class Saturation : char { kNone, kUpper, kLower };
+
+  struct Run : BlockRunData {
+    Saturation saturation = Saturation::kNone;
+    bool stopped = false;
+    double crossed_at = std::nan("");  // time of the last located crossing
+  };
 
   bool StopFor(Saturation s, double ie) const {
     return (s == Saturation::kUpper && ie >= 0) || (s == Saturation::kLower && ie <= 0);
@@ -786,9 +811,6 @@ class Pid : public Block {
   double p_, i_, d_, n_, initial_, upper_, lower_;
   bool limited_ = false;
   bool locate_ = false;
-  Saturation saturation_ = Saturation::kNone;
-  bool stopped_ = false;
-  double crossed_at_ = std::nan("");  // time of the last located crossing
 };
 
 // PID: the one-degree-of-freedom form of the block above.
@@ -909,15 +931,18 @@ class TransportDelay : public Block {
     if (scalar_initial_) initial_ = Eigen::VectorXd::Constant(width_, initial_[0]);
   }
 
-  void Start(Context& ctx) override {
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
+
+  void Start(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
     const std::size_t limit = g_history_limit_for_testing.load();
-    history_ = std::make_unique<SignalHistory>(width_, limit ? limit : kMaxHistoryDoubles);
-    start_ = ctx.time();
+    r.history = std::make_unique<SignalHistory>(width_, limit ? limit : kMaxHistoryDoubles);
+    r.start = ctx.time();
     // Until the samples tell (SuggestSpacing needs seven in a run), 64 per delay.
-    spacing_ = delay_ / 64;
+    r.spacing = delay_ / 64;
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<double> y = ctx.output(0);
     if (delay_ == 0) {
       std::span<const double> u = ctx.input(0);
@@ -925,53 +950,64 @@ class TransportDelay : public Block {
       return;
     }
     const double t = ctx.time();
-    if (t < start_ + delay_ || history_->empty()) {
+    const Run& r = ctx.data<Run>();
+    if (t < r.start + delay_ || r.history->empty()) {
       std::copy(initial_.data(), initial_.data() + width_, y.begin());
       return;
     }
-    history_->Lookup(std::max(t - delay_, start_), y);
+    r.history->Lookup(std::max(t - delay_, r.start), y);
   }
 
-  void SampleHistory(Context& ctx) override { Append(ctx); }
+  void SampleHistory(Context& ctx) const override { Append(ctx); }
 
-  void CompleteMajorStep(Context& ctx) override {
+  void CompleteMajorStep(Context& ctx) const override {
     if (delay_ == 0) return;
     Append(ctx);
-    if (ctx.is_event()) Guard(ctx, [&] { history_->MarkBreak(); });  // the input may kink here
+    SignalHistory& history = *ctx.data<Run>().history;
+    if (ctx.is_event()) Guard(ctx, [&] { history.MarkBreak(); });  // the input may kink here
     // Later lookups ask for t' - delay with t' >= now.
-    history_->DropBefore(ctx.time() - delay_);
+    history.DropBefore(ctx.time() - delay_);
   }
 
-  double HistorySpacing() const override { return spacing_; }
+  double HistorySpacing(const Context& ctx) const override { return ctx.data<Run>().spacing; }
 
   double NextTimeEvent(const Context& ctx) const override {
     if (delay_ == 0) return kInfinity;
     // The output jumps from `initial` to u(start) at start + delay; the instants after it
     // carry the start's discontinuity to higher derivatives.
     const double t = ctx.time();
+    const double start = ctx.data<Run>().start;
     const double resolution = 256 * 2.220446049250313e-16 * std::max(1.0, std::abs(t));
     for (int k = 1; k <= kPropagatedEvents; ++k) {
-      const double tk = start_ + k * delay_;
+      const double tk = start + k * delay_;
       if (tk > t + resolution) return tk;
     }
     return kInfinity;
   }
 
  private:
-  void Append(Context& ctx) {
-    Guard(ctx,
-          [&] { history_->Append(ctx.time(), ctx.input(0), std::min(spacing_, delay_ / 16) / 4); });
-    const double suggested = history_->SuggestSpacing(ctx.rel_tol(), ctx.abs_tol());
-    if (suggested > 0) spacing_ = suggested;
+  struct Run : BlockRunData {
+    std::unique_ptr<SignalHistory> history;
+    double start = 0;            // the run's start time
+    double spacing = kInfinity;  // of the history samples wanted in the next step
+  };
+
+  void Append(const Context& ctx) const {
+    Run& r = ctx.data<Run>();
+    Guard(ctx, [&] {
+      r.history->Append(ctx.time(), ctx.input(0), std::min(r.spacing, delay_ / 16) / 4);
+    });
+    const double suggested = r.history->SuggestSpacing(ctx.rel_tol(), ctx.abs_tol());
+    if (suggested > 0) r.spacing = suggested;
     std::size_t peak = g_peak_history.load(std::memory_order_relaxed);
-    const std::size_t size = history_->size();
+    const std::size_t size = r.history->size();
     while (size > peak && !g_peak_history.compare_exchange_weak(peak, size)) {
     }
   }
 
   // Runs f, turning a history past its limit into a run-time error naming the block.
   template <class F>
-  void Guard(const Context& ctx, F&& f) {
+  void Guard(const Context& ctx, F&& f) const {
     try {
       f();
     } catch (const HistoryLimitError& e) {
@@ -989,9 +1025,6 @@ class TransportDelay : public Block {
   Eigen::VectorXd initial_;
   bool scalar_initial_ = true;
   int width_ = 0;
-  double start_ = 0;
-  double spacing_ = kInfinity;
-  std::unique_ptr<SignalHistory> history_;
 };
 
 BlockTypeInfo TransportDelayInfo() {

@@ -29,29 +29,36 @@ class ZeroOrderHold : public Block {
     DeclareOutput("out");
   }
 
-  void Setup() override { held_.assign(kit::ResolvedWidth(*this), 0.0); }
+  void Setup() override { width_ = kit::ResolvedWidth(*this); }
 
-  void Start(Context& /*ctx*/) override { std::fill(held_.begin(), held_.end(), 0.0); }
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
 
-  void CalcOutputs(Context& ctx) override {
+  void Start(Context& ctx) const override { ctx.data<Run>().held.assign(width_, 0.0); }
+
+  void CalcOutputs(Context& ctx) const override {
     std::span<double> y = ctx.output(0);
     if (ctx.is_sample_hit()) {
       CopyInput(ctx, y.data());
     } else {
-      std::copy(held_.begin(), held_.end(), y.begin());
+      const std::vector<double>& held = ctx.data<Run>().held;
+      std::copy(held.begin(), held.end(), y.begin());
     }
   }
 
-  void UpdateDiscrete(Context& ctx) override { CopyInput(ctx, held_.data()); }
+  void UpdateDiscrete(Context& ctx) const override { CopyInput(ctx, ctx.data<Run>().held.data()); }
 
  private:
+  struct Run : BlockRunData {
+    std::vector<double> held;  // the input of the last hit
+  };
+
   void CopyInput(const Context& ctx, double* to) const {
     std::span<const double> u = ctx.input(0);
     const bool broadcast = u.size() == 1;
-    for (size_t i = 0; i < held_.size(); ++i) to[i] = u[broadcast ? 0 : i];
+    for (int i = 0; i < width_; ++i) to[i] = u[broadcast ? 0 : i];
   }
 
-  std::vector<double> held_;
+  int width_ = 0;
 };
 
 BlockTypeInfo ZeroOrderHoldInfo() {
@@ -85,35 +92,44 @@ class UnitDelay : public Block {
 
   void PropagateWidths(WidthContext& ctx) override { kit::PropagateElementwiseElseScalar(ctx); }
 
-  void Setup() override {
-    const int w = kit::ResolvedWidth(*this);
-    shown_.assign(w, 0.0);
-    next_.assign(w, 0.0);
-  }
+  void Setup() override { width_ = kit::ResolvedWidth(*this); }
 
-  void Start(Context& /*ctx*/) override {
-    for (size_t i = 0; i < shown_.size(); ++i) shown_[i] = initial_.at(i);
-    next_ = shown_;
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
+
+  void Start(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
+    r.shown.resize(width_);
+    for (int i = 0; i < width_; ++i) r.shown[i] = initial_.at(i);
+    r.next = r.shown;
   }
 
   // Before the hit's outputs: show the input stored at the previous hit.
-  void OnSampleHit(Context& /*ctx*/) override { shown_ = next_; }
+  void OnSampleHit(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
+    r.shown = r.next;
+  }
 
-  void CalcOutputs(Context& ctx) override {
-    std::copy(shown_.begin(), shown_.end(), ctx.output(0).begin());
+  void CalcOutputs(Context& ctx) const override {
+    const std::vector<double>& shown = ctx.data<Run>().shown;
+    std::copy(shown.begin(), shown.end(), ctx.output(0).begin());
   }
 
   // After the hit's outputs: store this hit's input for the next one.
-  void UpdateDiscrete(Context& ctx) override {
+  void UpdateDiscrete(Context& ctx) const override {
     std::span<const double> u = ctx.input(0);
+    std::vector<double>& next = ctx.data<Run>().next;
     const bool broadcast = u.size() == 1;
-    for (size_t i = 0; i < next_.size(); ++i) next_[i] = u[broadcast ? 0 : i];
+    for (size_t i = 0; i < next.size(); ++i) next[i] = u[broadcast ? 0 : i];
   }
 
  private:
+  struct Run : BlockRunData {
+    std::vector<double> shown;  // the output: the input of the previous hit
+    std::vector<double> next;   // the input of the last hit, shown from the next one
+  };
+
   const kit::Broadcast initial_;
-  std::vector<double> shown_;  // the output: the input of the previous hit
-  std::vector<double> next_;   // the input of the last hit, shown from the next one
+  int width_ = 0;
 };
 
 BlockTypeInfo UnitDelayInfo() {
@@ -167,27 +183,37 @@ class Memory : public Block {
     }
   }
 
-  void Setup() override { held_.assign(kit::ResolvedWidth(*this), 0.0); }
+  void Setup() override { width_ = kit::ResolvedWidth(*this); }
 
-  void Start(Context& /*ctx*/) override {
-    for (size_t i = 0; i < held_.size(); ++i)
-      held_[i] = initial_[scalar_initial_ ? 0 : static_cast<Eigen::Index>(i)];
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
+
+  void Start(Context& ctx) const override {
+    std::vector<double>& held = ctx.data<Run>().held;
+    held.resize(width_);
+    for (size_t i = 0; i < held.size(); ++i)
+      held[i] = initial_[scalar_initial_ ? 0 : static_cast<Eigen::Index>(i)];
   }
 
-  void CalcOutputs(Context& ctx) override {
-    std::copy(held_.begin(), held_.end(), ctx.output(0).begin());
+  void CalcOutputs(Context& ctx) const override {
+    const std::vector<double>& held = ctx.data<Run>().held;
+    std::copy(held.begin(), held.end(), ctx.output(0).begin());
   }
 
   // After every major step's outputs: this step's input is the next step's output.
-  void CompleteMajorStep(Context& ctx) override {
+  void CompleteMajorStep(Context& ctx) const override {
     std::span<const double> u = ctx.input(0);
-    for (size_t i = 0; i < held_.size(); ++i) held_[i] = u[u.size() == 1 ? 0 : i];
+    std::vector<double>& held = ctx.data<Run>().held;
+    for (size_t i = 0; i < held.size(); ++i) held[i] = u[u.size() == 1 ? 0 : i];
   }
 
  private:
+  struct Run : BlockRunData {
+    std::vector<double> held;  // the input at the last major step
+  };
+
   Eigen::VectorXd initial_;
   bool scalar_initial_ = true;
-  std::vector<double> held_;
+  int width_ = 0;
 };
 
 BlockTypeInfo MemoryInfo() {

@@ -59,58 +59,64 @@ class DiscreteIntegrator : public Block {
     }
   }
 
-  void Setup() override {
-    const size_t w = static_cast<size_t>(outputs().at(0).width);
-    y_.assign(w, 0.0);
-    y_prev_.assign(w, 0.0);
-    u_prev_.assign(w, 0.0);
-  }
+  void Setup() override { width_ = outputs().at(0).width; }
 
-  void Start(Context& /*ctx*/) override {
-    for (size_t i = 0; i < y_.size(); ++i)
-      y_[i] =
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
+
+  void Start(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
+    r.y.resize(width_);
+    for (size_t i = 0; i < r.y.size(); ++i)
+      r.y[i] =
           std::clamp(initial_[scalar_initial_ ? 0 : static_cast<Eigen::Index>(i)], lower_, upper_);
-    y_prev_ = y_;
-    std::fill(u_prev_.begin(), u_prev_.end(), 0.0);
-    first_hit_ = true;
+    r.y_prev = r.y;
+    r.u_prev.assign(width_, 0.0);
+    r.first_hit = true;
   }
 
   // At a hit, y(n) from y(n-1) and the inputs: a pure function of them, so that evaluating the
   // hit again (an algebraic loop's iterations, a repeated major pass) gives the same value.
-  void CalcOutputs(Context& ctx) override {
-    if (ctx.is_sample_hit() && !first_hit_) Advance(ctx);
-    std::copy(y_.begin(), y_.end(), ctx.output(0).begin());
+  void CalcOutputs(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
+    if (ctx.is_sample_hit() && !r.first_hit) Advance(ctx, r);
+    std::copy(r.y.begin(), r.y.end(), ctx.output(0).begin());
   }
 
   // The hit is over: y(n) and u(n) become the previous ones.
-  void UpdateDiscrete(Context& ctx) override {
+  void UpdateDiscrete(Context& ctx) const override {
     std::span<const double> u = ctx.input(0);
-    for (size_t i = 0; i < u_prev_.size(); ++i) u_prev_[i] = u[u.size() == 1 ? 0 : i];
-    y_prev_ = y_;
-    first_hit_ = false;
+    Run& r = ctx.data<Run>();
+    for (size_t i = 0; i < r.u_prev.size(); ++i) r.u_prev[i] = u[u.size() == 1 ? 0 : i];
+    r.y_prev = r.y;
+    r.first_hit = false;
   }
 
  private:
-  void Advance(const Context& ctx) {
+  struct Run : BlockRunData {
+    std::vector<double> y, y_prev, u_prev;
+    bool first_hit = true;
+  };
+
+  void Advance(const Context& ctx, Run& r) const {
     // Forward Euler reads no input at the hit: it is not feedthrough, and may not be computed.
     std::span<const double> u =
         method_ == Method::kForwardEuler ? std::span<const double>() : ctx.input(0);
     const double kt = gain_ * period_;
-    for (size_t i = 0; i < y_.size(); ++i) {
+    for (size_t i = 0; i < r.y.size(); ++i) {
       const double un = u.empty() ? 0 : u[u.size() == 1 ? 0 : i];
       double increment = 0;
       switch (method_) {
         case Method::kForwardEuler:
-          increment = kt * u_prev_[i];
+          increment = kt * r.u_prev[i];
           break;
         case Method::kBackwardEuler:
           increment = kt * un;
           break;
         case Method::kTrapezoidal:
-          increment = kt * (un + u_prev_[i]) / 2;
+          increment = kt * (un + r.u_prev[i]) / 2;
           break;
       }
-      y_[i] = std::clamp(y_prev_[i] + increment, lower_, upper_);
+      r.y[i] = std::clamp(r.y_prev[i] + increment, lower_, upper_);
     }
   }
 
@@ -118,8 +124,7 @@ class DiscreteIntegrator : public Block {
   double gain_, lower_ = -kInfinity, upper_ = kInfinity, period_ = 1;
   Eigen::VectorXd initial_;
   bool scalar_initial_ = true;
-  std::vector<double> y_, y_prev_, u_prev_;
-  bool first_hit_ = true;
+  int width_ = 0;
 };
 
 BlockTypeInfo DiscreteIntegratorInfo() {
@@ -178,36 +183,44 @@ class DiscretePid : public Block {
     DeclareOutput("out", 1);
   }
 
-  void Start(Context& /*ctx*/) override {
-    integral_ = initial_;
-    filter_ = 0;
-    held_ = std::clamp(initial_, lower_, upper_);
-    derivative_ = 0;
-    saturated_push_ = false;
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
+
+  void Start(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
+    r.integral = initial_;
+    r.filter = 0;
+    r.held = std::clamp(initial_, lower_, upper_);
+    r.derivative = 0;
+    r.saturated_push = false;
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
     if (ctx.is_sample_hit()) {
       const double e = ctx.input_scalar(0);
-      derivative_ = n_ * (e - filter_);
-      const double v = p_ * e + integral_ + d_ * derivative_;
-      held_ = std::clamp(v, lower_, upper_);
+      r.derivative = n_ * (e - r.filter);
+      const double v = p_ * e + r.integral + d_ * r.derivative;
+      r.held = std::clamp(v, lower_, upper_);
       const double ie = i_ * e;
-      saturated_push_ = (v > upper_ && ie > 0) || (v < lower_ && ie < 0);
+      r.saturated_push = (v > upper_ && ie > 0) || (v < lower_ && ie < 0);
     }
-    ctx.output(0)[0] = held_;
+    ctx.output(0)[0] = r.held;
   }
 
-  void UpdateDiscrete(Context& ctx) override {
+  void UpdateDiscrete(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
     const double e = ctx.input_scalar(0);
-    if (!saturated_push_) integral_ += period_ * i_ * e;
-    filter_ += period_ * derivative_;
+    if (!r.saturated_push) r.integral += period_ * i_ * e;
+    r.filter += period_ * r.derivative;
   }
 
  private:
+  struct Run : BlockRunData {
+    double integral = 0, filter = 0, held = 0, derivative = 0;
+    bool saturated_push = false;
+  };
+
   double p_, i_, d_, n_, initial_, lower_ = -kInfinity, upper_ = kInfinity, period_ = 1;
-  double integral_ = 0, filter_ = 0, held_ = 0, derivative_ = 0;
-  bool saturated_push_ = false;
 };
 
 BlockTypeInfo DiscretePidInfo() {

@@ -34,39 +34,47 @@ class DiscreteLinearBlock : public Block {
     DeclareInput("in", static_cast<int>(sys_.D.cols()), feedthrough_);
     DeclareOutput("out", static_cast<int>(sys_.D.rows()));
     DeclareSampleTime(SampleTime::Discrete(p.Scalar("sample_time"), 0, "sample_time"));
-    held_ = Eigen::VectorXd::Zero(sys_.D.rows());
   }
 
   // The widths are fixed by the matrices; the compiler checks what is connected.
   void PropagateWidths(WidthContext& /*ctx*/) override {}
 
   // Before the first hit (a start between hits) the output is C x(0).
-  void Start(Context& /*ctx*/) override {
-    x_ = initial_;
-    held_ = sys_.C * x_;
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
+
+  void Start(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
+    r.x = initial_;
+    r.held = sys_.C * r.x;
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
     if (ctx.is_sample_hit()) {
-      held_.noalias() = sys_.C * x_;
-      if (feedthrough_) held_.noalias() += sys_.D * Input(ctx);
+      r.held.noalias() = sys_.C * r.x;
+      if (feedthrough_) r.held.noalias() += sys_.D * Input(ctx);
     }
-    VecMap(ctx.output(0).data(), held_.size()) = held_;
+    VecMap(ctx.output(0).data(), r.held.size()) = r.held;
   }
 
-  void UpdateDiscrete(Context& ctx) override {
-    Eigen::VectorXd next = sys_.A * x_;
+  void UpdateDiscrete(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
+    Eigen::VectorXd next = sys_.A * r.x;
     next.noalias() += sys_.B * Input(ctx);
-    x_ = std::move(next);
+    r.x = std::move(next);
   }
 
  private:
+  struct Run : BlockRunData {
+    Eigen::VectorXd x, held;  // the discrete state; the output held between hits
+  };
+
   static ConstVecMap Input(const Context& ctx) {
     return ConstVecMap(ctx.input(0).data(), static_cast<Eigen::Index>(ctx.input(0).size()));
   }
 
   LinearRealization sys_;
-  Eigen::VectorXd initial_, x_, held_;
+  Eigen::VectorXd initial_;
   bool feedthrough_ = false;
 };
 

@@ -45,12 +45,15 @@ class FromFile : public Block {
     DeclareSampleTime(SampleTime::Continuous());
   }
 
-  void Start(Context& ctx) override { row_ = RowAt(ctx.time()); }
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
 
-  bool UpdateModes(Context& ctx) override {
+  void Start(Context& ctx) const override { ctx.data<Run>().row = RowAt(ctx.time()); }
+
+  bool UpdateModes(Context& ctx) const override {
     const long row = RowAt(ctx.time());
-    const bool changed = row != row_;
-    row_ = row;
+    long& in_force = ctx.data<Run>().row;
+    const bool changed = row != in_force;
+    in_force = row;
     return changed;
   }
 
@@ -59,26 +62,31 @@ class FromFile : public Block {
     return next == time_.end() ? kInfinity : *next;
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<double> y = ctx.output(0);
     const double t = ctx.time();
     const long last = static_cast<long>(time_.size()) - 1;
+    const long row = ctx.data<Run>().row;
     for (size_t c = 0; c < values_.size(); ++c) {
       const std::vector<double>& v = values_[c];
-      if (row_ < 0) {
+      if (row < 0) {
         y[c] = hold_ ? v.front() : 0;
-      } else if (row_ == last) {
+      } else if (row == last) {
         y[c] = hold_ || t <= time_[last] ? v[last] : 0;
       } else if (!linear_) {
-        y[c] = v[row_];
+        y[c] = v[row];
       } else {
-        const double t0 = time_[row_], t1 = time_[row_ + 1];
-        y[c] = v[row_] + (v[row_ + 1] - v[row_]) * (t - t0) / (t1 - t0);
+        const double t0 = time_[row], t1 = time_[row + 1];
+        y[c] = v[row] + (v[row + 1] - v[row]) * (t - t0) / (t1 - t0);
       }
     }
   }
 
  private:
+  struct Run : BlockRunData {
+    long row = -1;  // the row in force, a mode
+  };
+
   // The last row whose time is at or before t (-1 before the first): of two rows at one time,
   // the second, which holds from that instant.
   long RowAt(double t) const {
@@ -119,7 +127,6 @@ class FromFile : public Block {
   std::vector<double> time_;
   std::vector<std::vector<double>> values_;  // per output element, per row
   bool linear_ = true, hold_ = true;
-  long row_ = -1;
 };
 
 BlockTypeInfo FromFileInfo() {

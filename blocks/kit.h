@@ -16,11 +16,11 @@
 //       DeclareInput("in");
 //       DeclareOutput("out");
 //     }
-//     bool UpdateModes(Context& ctx) override;         // modes_.Follow(...) per element
-//     void CalcZeroCrossings(Context& ctx, std::span<double> g) override;
-//     void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override;
-//     void CalcOutputs(Context& ctx) override;         // from modes_[i] (or directly if
-//                                                      // !zero_crossing())
+//     bool UpdateModes(Context& ctx) const override;  // Modes(ctx).Follow(...) per element
+//     void CalcZeroCrossings(Context& ctx, std::span<double> g) const override;
+//     void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override;
+//     void CalcOutputs(Context& ctx) const override;  // from Modes(ctx)[i] (or directly if
+//                                                     // !zero_crossing())
 //    private:
 //     const double start_, end_;
 //   };
@@ -61,6 +61,13 @@
 // - ZC blocks take kit::ZeroCrossingParam(); with it false they evaluate directly, without modes
 //   or events. An elementwise one derives from kit::ModalBlock; its modes are kit::ElementModes,
 //   which carry the rule for an input sitting exactly on a threshold.
+// - A block is immutable once compiled: every run-time call is const. What a run changes
+//   (modes, discrete states, histories, generators, scratch buffers, expression evaluators)
+//   goes in a `struct Run : BlockRunData {...}` of the block, made by NewRunData() (sized from
+//   the resolved widths, if need be), initialised by Start() and reached as ctx.data<Run>(); no
+//   `mutable` members and no const_cast (tests/block_const_test.cc checks it). Continuous
+//   states stay in the engine's state vector (ctx.state()). Each run owns its run data, so one
+//   compiled diagram runs on many threads at once.
 // - Test a block directly with tests/block_harness.h, and end to end with a diagram.
 #pragma once
 
@@ -200,12 +207,12 @@ std::vector<std::string> NumberedNames(const std::string& prefix, int n);
 // threshold afterwards gets the mode the block gives it there (Sign: 0; a Switch decides by
 // equality).
 //
-// Use:
-//   Setup:              modes_.Resize(width, initial_mode)
-//   Start:              modes_.Reset()
-//   UpdateModes:        changed |= modes_.Follow(i, mode_from_input, on_threshold, ctx.time())
-//   HandleZeroCrossing: if (direction) modes_.Cross(i, mode_after, ctx.time())
-//   CalcOutputs:        modes_[i]
+// Use (the modes are run state: a member of the block's run data, here `modes`):
+//   NewRunData:         modes.Resize(width, initial_mode)
+//   Start:              modes.Reset()
+//   UpdateModes:        changed |= modes.Follow(i, mode_from_input, on_threshold, ctx.time())
+//   HandleZeroCrossing: if (direction) modes.Cross(i, mode_after, ctx.time())
+//   CalcOutputs:        modes[i]
 class ElementModes {
  public:
   void Resize(int n, int initial);
@@ -223,48 +230,64 @@ class ElementModes {
   std::vector<double> crossed_at_;  // time of the last Cross, NaN for none
 };
 
-// The base of an elementwise ZC block: one mode per element of output 0 (kit::ElementModes)
-// and `functions_per_element` zero-crossing functions each, declared only when
-// `zero_crossing` (usually p.Bool("zero_crossing"), from kit::ZeroCrossingParam()). It sizes
-// the modes in Setup() and resets them in Start(); a derived class that overrides those calls
-// the base's first.
+// The base of an elementwise ZC block: one mode per element of output 0 (kit::ElementModes, in
+// the run data) and `functions_per_element` zero-crossing functions each, declared only when
+// `zero_crossing` (usually p.Bool("zero_crossing"), from kit::ZeroCrossingParam()). It declares
+// the functions in Setup(), makes the run data (a ModalBlock::Run) in NewRunData() and resets
+// the modes in Start(); a derived class that overrides those calls the base's first. A derived
+// class with more run data derives its Run from ModalBlock::Run and makes it with
+// NewModalRunData<Its Run>().
 class ModalBlock : public Block {
  protected:
+  struct Run : BlockRunData {
+    ElementModes modes;
+  };
+
   ModalBlock(bool zero_crossing, int functions_per_element, int initial_mode)
       : zero_crossing_(zero_crossing),
         functions_per_element_(functions_per_element),
         initial_mode_(initial_mode) {}
 
   void Setup() override {
-    const int w = ResolvedWidth(*this);
-    modes_.Resize(w, initial_mode_);
-    if (zero_crossing_) DeclareZeroCrossings(functions_per_element_ * w);
+    width_ = ResolvedWidth(*this);
+    if (zero_crossing_) DeclareZeroCrossings(functions_per_element_ * width_);
   }
-  void Start(Context& /*ctx*/) override { modes_.Reset(); }
+  std::unique_ptr<BlockRunData> NewRunData() const override { return NewModalRunData<Run>(); }
+  void Start(Context& ctx) const override { Modes(ctx).Reset(); }
+
+  // A run data R (derived from ModalBlock::Run) with its modes sized.
+  template <class R>
+  std::unique_ptr<R> NewModalRunData() const {
+    auto run = std::make_unique<R>();
+    run->modes.Resize(width_, initial_mode_);
+    return run;
+  }
 
   bool zero_crossing() const { return zero_crossing_; }
+  // This run's modes.
+  static ElementModes& Modes(const Context& ctx) { return ctx.data<Run>().modes; }
 
   // The usual UpdateModes: each element's mode follows its input x = Element(input 0, i), as
   // `follow(i, x)` says: {the mode for x, whether x sits exactly on a threshold}. Returns true
   // when a mode changed; false (and nothing done) without zero_crossing.
   template <class Follow>
-  bool FollowInputs(const Context& ctx, Follow follow) {
+  bool FollowInputs(const Context& ctx, Follow follow) const {
     if (!zero_crossing_) return false;
     std::span<const double> u = ctx.input(0);
+    ElementModes& modes = Modes(ctx);
     bool changed = false;
-    for (size_t i = 0; i < modes_.size(); ++i) {
+    for (size_t i = 0; i < modes.size(); ++i) {
       const auto [mode, on_threshold] = follow(i, Element(u, i));
-      changed |= modes_.Follow(i, mode, on_threshold, ctx.time());
+      changed |= modes.Follow(i, mode, on_threshold, ctx.time());
     }
     return changed;
   }
-
-  ElementModes modes_;
 
  private:
   const bool zero_crossing_;
   const int functions_per_element_;
   const int initial_mode_;
+  int width_ = 0;
 };
 
 // The sign of an input as a mode, for Sign, Abs and SlidingMode: -1, 0 or +1 from the input,

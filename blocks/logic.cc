@@ -39,47 +39,55 @@ class Relay : public Block {
   }
 
   void Setup() override {
-    int w = kit::ResolvedWidth(*this);
-    on_.assign(static_cast<size_t>(w), initially_on_);
-    if (zero_crossing_) DeclareZeroCrossings(2 * w);
+    width_ = kit::ResolvedWidth(*this);
+    if (zero_crossing_) DeclareZeroCrossings(2 * width_);
   }
 
-  void Start(Context& /*ctx*/) override { std::fill(on_.begin(), on_.end(), initially_on_); }
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
 
-  bool UpdateModes(Context& ctx) override {
+  void Start(Context& ctx) const override { ctx.data<Run>().on.assign(width_, initially_on_); }
+
+  bool UpdateModes(Context& ctx) const override {
+    std::vector<bool>& on = ctx.data<Run>().on;
     std::span<const double> u = ctx.input(0);
     bool changed = false;
-    for (size_t i = 0; i < on_.size(); ++i) {
-      bool on = Next(on_[i], kit::Element(u, i));
-      changed |= on != on_[i];
-      on_[i] = on;
+    for (size_t i = 0; i < on.size(); ++i) {
+      const bool next = Next(on[i], kit::Element(u, i));
+      changed |= next != on[i];
+      on[i] = next;
     }
     return changed;
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
     std::span<const double> u = ctx.input(0);
-    for (size_t i = 0; i < on_.size(); ++i) {
+    for (int i = 0; i < width_; ++i) {
       g[2 * i] = kit::Element(u, i) - on_point_;
       g[2 * i + 1] = kit::Element(u, i) - off_point_;
     }
   }
 
-  void HandleZeroCrossing(Context& /*ctx*/, std::span<const int> directions) override {
-    for (size_t i = 0; i < on_.size(); ++i) {
-      if (!on_[i] && directions[2 * i] > 0)
-        on_[i] = true;
-      else if (on_[i] && directions[2 * i + 1] < 0)
-        on_[i] = false;
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
+    std::vector<bool>& on = ctx.data<Run>().on;
+    for (size_t i = 0; i < on.size(); ++i) {
+      if (!on[i] && directions[2 * i] > 0)
+        on[i] = true;
+      else if (on[i] && directions[2 * i + 1] < 0)
+        on[i] = false;
     }
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
+    const std::vector<bool>& on = ctx.data<Run>().on;
     std::span<double> y = ctx.output(0);
-    for (size_t i = 0; i < y.size(); ++i) y[i] = on_[i] ? on_value_ : off_value_;
+    for (size_t i = 0; i < y.size(); ++i) y[i] = on[i] ? on_value_ : off_value_;
   }
 
  private:
+  struct Run : BlockRunData {
+    std::vector<bool> on;  // per element
+  };
+
   bool Next(bool on, double u) const {
     const bool turn_on = u >= on_point_, turn_off = u <= off_point_;
     if (turn_on && turn_off) return on;
@@ -89,7 +97,7 @@ class Relay : public Block {
   const bool zero_crossing_;
   const double on_point_, off_point_, on_value_, off_value_;
   const bool initially_on_;
-  std::vector<bool> on_;  // per element
+  int width_ = 0;
 };
 
 BlockTypeInfo RelayInfo() {
@@ -141,35 +149,38 @@ class RelationalOperator : public kit::ModalBlock {
     return ops;
   }
 
-  bool UpdateModes(Context& ctx) override {
+  bool UpdateModes(Context& ctx) const override {
+    kit::ElementModes& modes = Modes(ctx);
     if (!zero_crossing()) return false;
     bool changed = false;
-    for (size_t i = 0; i < modes_.size(); ++i) {
+    for (size_t i = 0; i < modes.size(); ++i) {
       double a = kit::Element(ctx.input(0), i), b = kit::Element(ctx.input(1), i);
-      changed |= modes_.Follow(i, Holds(a, b), a == b, ctx.time());
+      changed |= modes.Follow(i, Holds(a, b), a == b, ctx.time());
     }
     return changed;
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
     for (size_t i = 0; i < g.size(); ++i)
       g[i] = kit::Element(ctx.input(0), i) - kit::Element(ctx.input(1), i);
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
-    for (size_t i = 0; i < modes_.size(); ++i) {
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
+    kit::ElementModes& modes = Modes(ctx);
+    for (size_t i = 0; i < modes.size(); ++i) {
       if (directions[i] == 0) continue;
       double a = kit::Element(ctx.input(0), i), b = kit::Element(ctx.input(1), i);
       // Exactly equal at the crossing: the relation as it holds just after it.
       int after = a != b ? Holds(a, b) : Holds(directions[i], 0);
-      modes_.Cross(i, after, ctx.time());
+      modes.Cross(i, after, ctx.time());
     }
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
+    kit::ElementModes& modes = Modes(ctx);
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i)
-      y[i] = zero_crossing() ? modes_[i]
+      y[i] = zero_crossing() ? modes[i]
                              : Holds(kit::Element(ctx.input(0), i), kit::Element(ctx.input(1), i));
   }
 
@@ -201,7 +212,7 @@ class RelationalOperator : public kit::ModalBlock {
     DeclareOutput("out");
   }
 
-  const Op op_;  // modes_: per element, the result, 1 or 0
+  const Op op_;  // the modes: per element, the result, 1 or 0
 };
 
 BlockTypeInfo RelationalOperatorInfo() {
@@ -259,7 +270,7 @@ class LogicalOperator : public Block {
     }
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<double> y = ctx.output(0);
     const int n = static_cast<int>(inputs().size());
     if (n == 1 && op_ != Op::kNot) {

@@ -51,7 +51,7 @@ class Lookup1D : public Block {
     DeclareOutput("out");
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<const double> u = ctx.input(0);
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i) y[i] = Lookup(kit::Element(u, i));
@@ -126,7 +126,7 @@ class Lookup2D : public Block {
     DeclareOutput("out");
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i)
       y[i] = Lookup(kit::Element(ctx.input(0), i), kit::Element(ctx.input(1), i));

@@ -66,7 +66,7 @@ class Gain : public Block {
     }
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<const double> u = ctx.input(0);
     std::span<double> y = ctx.output(0);
     if (matrix_) {
@@ -145,7 +145,7 @@ class Sum : public Block {
     DeclareOutput("out");
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<double> y = ctx.output(0);
     if (y.size() == 1) {  // scalars: the same sums, without a broadcast test per element
       double sum = 0;
@@ -195,7 +195,7 @@ class Product : public Block {
     DeclareOutput("out");
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i) y[i] = 1;
     for (size_t j = 0; j < divide_.size(); ++j) {
@@ -243,17 +243,12 @@ WIRESIM_REGISTER_BLOCK(ProductInfo);
 class Fcn : public Block {
  public:
   explicit Fcn(const BlockParams& params) : num_inputs_(kit::Count(params, "inputs")) {
-    // vars_: u1..uN, then t; `u` shares u1's storage.
-    vars_.assign(static_cast<size_t>(num_inputs_) + 1, 0.0);
     std::vector<std::string> names = NumberedNames("u", num_inputs_);
     if (num_inputs_ == 1) names.push_back("u");
     names.push_back("t");
+    // The block keeps the parsed expression; each run evaluates a copy bound to its own
+    // variables (NewRunData).
     expr_.emplace(params.Text("expr"), params.workspace(), names, "expr");
-    for (size_t i = 0; i < static_cast<size_t>(num_inputs_); ++i)
-      expr_->Bind(names[i], &vars_[i]);  // names[i] is u1..uN
-    if (num_inputs_ == 1) expr_->Bind("u", &vars_[0]);
-    expr_->Bind("t", &vars_.back());
-    // The first evaluation parses the bytecode: do it here, not on the run's hot path.
     try {
       expr_->Evaluate();
     } catch (...) {
@@ -264,16 +259,42 @@ class Fcn : public Block {
     DeclareSampleTime(expr_->Uses("t") ? SampleTime::Continuous() : SampleTime::Inherited());
   }
 
-  void CalcOutputs(Context& ctx) override {
-    for (int i = 0; i < num_inputs_; ++i) vars_[static_cast<size_t>(i)] = ctx.input_scalar(i);
-    vars_.back() = ctx.time();
-    ctx.output(0)[0] = expr_->Evaluate();
+  // The run's copy of the expression, its variables bound to the run's storage (and parsed
+  // again for them here, not on the run's hot path).
+  std::unique_ptr<BlockRunData> NewRunData() const override {
+    auto run = std::make_unique<Run>(expr_->Clone());
+    // vars: u1..uN, then t; `u` shares u1's storage.
+    run->vars.assign(static_cast<size_t>(num_inputs_) + 1, 0.0);
+    std::vector<std::string> names = NumberedNames("u", num_inputs_);
+    std::vector<double*> storage;
+    for (double& v : run->vars) storage.push_back(&v);
+    storage.pop_back();  // u1..uN
+    if (num_inputs_ == 1) {
+      names.push_back("u");
+      storage.push_back(&run->vars[0]);
+    }
+    names.push_back("t");
+    storage.push_back(&run->vars.back());
+    run->expr.Bind(names, storage);
+    return run;
+  }
+
+  void CalcOutputs(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
+    for (int i = 0; i < num_inputs_; ++i) r.vars[static_cast<size_t>(i)] = ctx.input_scalar(i);
+    r.vars.back() = ctx.time();
+    ctx.output(0)[0] = r.expr.Evaluate();
   }
 
  private:
+  struct Run : BlockRunData {
+    explicit Run(CompiledExpression e) : expr(std::move(e)) {}
+    CompiledExpression expr;
+    std::vector<double> vars;  // bound by address: never resized after NewRunData
+  };
+
   const int num_inputs_;
-  std::vector<double> vars_;  // bound by address: never resized after construction
-  std::optional<CompiledExpression> expr_;
+  std::optional<CompiledExpression> expr_;  // bound to nothing: copied for each run
 };
 
 BlockTypeInfo FcnInfo() {
@@ -313,36 +334,45 @@ WIRESIM_REGISTER_BLOCK(FcnInfo);
 class SignOfInput : public Block {
  public:
   SignOfInput(const BlockParams& params, bool abs)
-      : abs_(abs), zero_crossing_(params.Bool("zero_crossing")), modes_(abs) {
+      : abs_(abs), zero_crossing_(params.Bool("zero_crossing")) {
     DeclareInput("in");
     DeclareOutput("out");
   }
 
   void Setup() override {
     if (!zero_crossing_) return;
-    int w = kit::ResolvedWidth(*this);
-    modes_.Resize(w);
-    DeclareZeroCrossings(w);
+    width_ = kit::ResolvedWidth(*this);
+    DeclareZeroCrossings(width_);
   }
 
-  void Start(Context& /*ctx*/) override { modes_.Reset(); }
+  std::unique_ptr<BlockRunData> NewRunData() const override {
+    auto run = std::make_unique<Run>(abs_);
+    run->modes.Resize(width_);
+    return run;
+  }
 
-  bool UpdateModes(Context& ctx) override { return modes_.Follow(ctx.input(0), ctx.time()); }
+  void Start(Context& ctx) const override { ctx.data<Run>().modes.Reset(); }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+  bool UpdateModes(Context& ctx) const override {
+    return ctx.data<Run>().modes.Follow(ctx.input(0), ctx.time());
+  }
+
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
     std::span<const double> u = ctx.input(0);
     for (size_t i = 0; i < g.size(); ++i) g[i] = u[i];
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
-    modes_.Cross(ctx.input(0), directions, ctx.time());
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
+    kit::SignModes& modes = ctx.data<Run>().modes;
+    modes.Cross(ctx.input(0), directions, ctx.time());
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
+    kit::SignModes& modes = ctx.data<Run>().modes;
     std::span<const double> u = ctx.input(0);
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i) {
-      const int m = zero_crossing_ ? modes_[i] : kit::SignOf(u[i]);
+      const int m = zero_crossing_ ? modes[i] : kit::SignOf(u[i]);
       if (!abs_) {
         y[i] = m;
       } else {
@@ -352,9 +382,14 @@ class SignOfInput : public Block {
   }
 
  private:
+  struct Run : BlockRunData {
+    explicit Run(bool keep_at_zero) : modes(keep_at_zero) {}
+    kit::SignModes modes;  // per element, with zero_crossing
+  };
+
   const bool abs_;
   const bool zero_crossing_;
-  kit::SignModes modes_;  // per element, with zero_crossing
+  int width_ = 0;  // with zero_crossing
 };
 
 class Abs : public SignOfInput {
@@ -431,58 +466,67 @@ class Saturation : public Block {
 
   void Setup() override {
     if (!zero_crossing_) return;
-    int w = kit::ResolvedWidth(*this);
-    mode_.assign(static_cast<size_t>(w), 0);
-    DeclareZeroCrossings(2 * w);
+    width_ = kit::ResolvedWidth(*this);
+    DeclareZeroCrossings(2 * width_);
   }
 
-  void Start(Context& /*ctx*/) override { std::fill(mode_.begin(), mode_.end(), 0); }
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
 
-  bool UpdateModes(Context& ctx) override {
+  void Start(Context& ctx) const override { ctx.data<Run>().mode.assign(width_, 0); }
+
+  bool UpdateModes(Context& ctx) const override {
+    std::vector<int>& mode = ctx.data<Run>().mode;
     std::span<const double> u = ctx.input(0);
     bool changed = false;
-    for (size_t i = 0; i < mode_.size(); ++i) {
-      int m = Classify(Element(u, i), i, mode_[i]);
-      if (m != mode_[i]) {
-        mode_[i] = m;
+    for (size_t i = 0; i < mode.size(); ++i) {
+      int m = Classify(Element(u, i), i, mode[i]);
+      if (m != mode[i]) {
+        mode[i] = m;
         changed = true;
       }
     }
     return changed;
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
+    std::vector<int>& mode = ctx.data<Run>().mode;
     std::span<const double> u = ctx.input(0);
-    for (size_t i = 0; i < mode_.size(); ++i) {
+    for (size_t i = 0; i < mode.size(); ++i) {
       double x = Element(u, i);
       g[2 * i] = x - Upper(i);
       g[2 * i + 1] = x - Lower(i);
     }
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
+    std::vector<int>& mode = ctx.data<Run>().mode;
     std::span<const double> u = ctx.input(0);
-    for (size_t i = 0; i < mode_.size(); ++i) {
+    for (size_t i = 0; i < mode.size(); ++i) {
       int up = directions[2 * i], low = directions[2 * i + 1];
       if (up == 0 && low == 0) continue;
       // The direction decides only for an input exactly at the limit it crossed: rising
       // through upper saturates there, falling through it leaves saturation (lower alike).
       int after = up > 0 ? 1 : (up < 0 ? 0 : (low < 0 ? -1 : 0));
-      mode_[i] = Classify(Element(u, i), i, after);
+      mode[i] = Classify(Element(u, i), i, after);
     }
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
+    std::vector<int>& mode = ctx.data<Run>().mode;
     std::span<const double> u = ctx.input(0);
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i) {
       double x = Element(u, i);
-      int m = zero_crossing_ ? mode_[i] : Classify(x, i, 0);
+      int m = zero_crossing_ ? mode[i] : Classify(x, i, 0);
       y[i] = m > 0 ? Upper(i) : (m < 0 ? Lower(i) : x);
     }
   }
 
  private:
+  struct Run : BlockRunData {
+    std::vector<int> mode;  // per element, with zero_crossing: -1 lower, 0 linear, +1 upper
+  };
+
   // A scalar or a vector; .inf and -.inf allowed, NaN not.
   static Eigen::VectorXd Limit(const BlockParams& params, const std::string& name) {
     return kit::ScalarOrVector(params, name, /*finite=*/false).values;
@@ -504,7 +548,7 @@ class Saturation : public Block {
   const bool zero_crossing_;
   const Eigen::VectorXd upper_, lower_;
   size_t param_width_ = 1;
-  std::vector<int> mode_;  // per element: -1 lower, 0 linear, +1 upper
+  int width_ = 0;  // with zero_crossing
 };
 
 BlockTypeInfo SaturationInfo() {
@@ -578,7 +622,7 @@ class Mux : public Block {
     }
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<double> y = ctx.output(0);
     size_t k = 0;
     for (int j = 0; j < static_cast<int>(inputs().size()); ++j)
@@ -641,7 +685,7 @@ class Demux : public Block {
     }
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<const double> u = ctx.input(0);
     size_t k = 0;
     for (int j = 0; j < static_cast<int>(outputs().size()); ++j)

@@ -44,34 +44,42 @@ class HeldDraws : public Block {
     if (width < 1 || width > 100000000)
       throw ParamError("width",
                        "must be a whole number from 1 to 1e8, got " + std::to_string(width));
-    held_.assign(static_cast<size_t>(width), 0.0);
+    width_ = width;
     DeclareOutput("out", width);
     DeclareSampleTime(SampleTime::Discrete(params.Scalar("sample_time"), 0, "sample_time"));
   }
 
-  void Start(Context& /*ctx*/) override {
-    generator_.seed(seed_);
-    last_hit_sec_ = std::nan("");
-    std::fill(held_.begin(), held_.end(), 0.0);
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
+
+  void Start(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
+    r.generator.seed(seed_);
+    r.last_hit_sec = std::nan("");
+    r.held.assign(static_cast<size_t>(width_), 0.0);
   }
 
-  void OnSampleHit(Context& ctx) override {
-    if (ctx.time() == last_hit_sec_) return;  // one draw per hit, however often asked
-    last_hit_sec_ = ctx.time();
-    for (double& x : held_) x = draw_(generator_);
+  void OnSampleHit(Context& ctx) const override {
+    Run& r = ctx.data<Run>();
+    if (ctx.time() == r.last_hit_sec) return;  // one draw per hit, however often asked
+    r.last_hit_sec = ctx.time();
+    for (double& x : r.held) x = draw_(r.generator);
   }
 
-  void CalcOutputs(Context& ctx) override {
-    std::span<double> y = ctx.output(0);
-    std::copy(held_.begin(), held_.end(), y.begin());
+  void CalcOutputs(Context& ctx) const override {
+    const std::vector<double>& held = ctx.data<Run>().held;
+    std::copy(held.begin(), held.end(), ctx.output(0).begin());
   }
 
  private:
-  DrawRule draw_;
+  struct Run : BlockRunData {
+    std::mt19937_64 generator;
+    std::vector<double> held;  // the draws of the last hit
+    double last_hit_sec = 0;
+  };
+
+  DrawRule draw_;  // a pure function of the generator (the run's)
   std::uint64_t seed_ = 0;
-  std::mt19937_64 generator_;
-  std::vector<double> held_;
-  double last_hit_sec_ = 0;
+  int width_ = 1;
 };
 
 // The parameters every random source takes, after its own.

@@ -34,37 +34,41 @@ class DeadZone : public kit::ModalBlock {
     DeclareOutput("out");
   }
 
-  bool UpdateModes(Context& ctx) override {
-    return FollowInputs(ctx, [this](size_t i, double x) {
-      return std::pair{Region(x, modes_[i]), false};  // on an edge Region keeps the mode
+  bool UpdateModes(Context& ctx) const override {
+    kit::ElementModes& modes = Modes(ctx);
+    return FollowInputs(ctx, [this, &modes](size_t i, double x) {
+      return std::pair{Region(x, modes[i]), false};  // on an edge Region keeps the mode
     });
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
+    kit::ElementModes& modes = Modes(ctx);
     std::span<const double> u = ctx.input(0);
-    for (size_t i = 0; i < modes_.size(); ++i) {
+    for (size_t i = 0; i < modes.size(); ++i) {
       g[2 * i] = kit::Element(u, i) - end_;
       g[2 * i + 1] = kit::Element(u, i) - start_;
     }
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
+    kit::ElementModes& modes = Modes(ctx);
     std::span<const double> u = ctx.input(0);
-    for (size_t i = 0; i < modes_.size(); ++i) {
+    for (size_t i = 0; i < modes.size(); ++i) {
       const int up = directions[2 * i], low = directions[2 * i + 1];
       if (up == 0 && low == 0) continue;
       // Where the input sits exactly on the edge it crossed, the direction decides.
       const int after = up > 0 ? 1 : (low < 0 ? -1 : 0);
-      modes_.Cross(i, Region(kit::Element(u, i), after), ctx.time());
+      modes.Cross(i, Region(kit::Element(u, i), after), ctx.time());
     }
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
+    kit::ElementModes& modes = Modes(ctx);
     std::span<const double> u = ctx.input(0);
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i) {
       const double x = kit::Element(u, i);
-      const int m = zero_crossing() ? modes_[i] : Region(x, 0);
+      const int m = zero_crossing() ? modes[i] : Region(x, 0);
       y[i] = m > 0 ? x - end_ : (m < 0 ? x - start_ : 0.0);
     }
   }
@@ -116,40 +120,44 @@ class Quantizer : public kit::ModalBlock {
     DeclareOutput("out");
   }
 
-  bool UpdateModes(Context& ctx) override {
-    return FollowInputs(ctx, [this](size_t i, double x) {
-      const int k = modes_[i];
+  bool UpdateModes(Context& ctx) const override {
+    kit::ElementModes& modes = Modes(ctx);
+    return FollowInputs(ctx, [this, &modes](size_t i, double x) {
+      const int k = modes[i];
       return std::pair{Level(x), x == Boundary(k, +1) || x == Boundary(k, -1)};
     });
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
+    kit::ElementModes& modes = Modes(ctx);
     std::span<const double> u = ctx.input(0);
-    for (size_t i = 0; i < modes_.size(); ++i) {
-      g[2 * i] = kit::Element(u, i) - Boundary(modes_[i], +1);
-      g[2 * i + 1] = kit::Element(u, i) - Boundary(modes_[i], -1);
+    for (size_t i = 0; i < modes.size(); ++i) {
+      g[2 * i] = kit::Element(u, i) - Boundary(modes[i], +1);
+      g[2 * i + 1] = kit::Element(u, i) - Boundary(modes[i], -1);
     }
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
+    kit::ElementModes& modes = Modes(ctx);
     std::span<const double> u = ctx.input(0);
-    for (size_t i = 0; i < modes_.size(); ++i) {
+    for (size_t i = 0; i < modes.size(); ++i) {
       const int up = directions[2 * i], down = directions[2 * i + 1];
       if (up == 0 && down == 0) continue;
       const double x = kit::Element(u, i);
-      const int k = modes_[i];
+      const int k = modes[i];
       int after = Level(x);
       if (x == Boundary(k, +1) && up > 0) after = k + 1;    // on the boundary it rose through
       if (x == Boundary(k, -1) && down < 0) after = k - 1;  // on the one it fell through
-      modes_.Cross(i, after, ctx.time());
+      modes.Cross(i, after, ctx.time());
     }
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
+    kit::ElementModes& modes = Modes(ctx);
     std::span<const double> u = ctx.input(0);
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i)
-      y[i] = interval_ * (zero_crossing() ? modes_[i] : Level(kit::Element(u, i)));
+      y[i] = interval_ * (zero_crossing() ? modes[i] : Level(kit::Element(u, i)));
   }
 
  private:

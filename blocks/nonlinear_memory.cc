@@ -48,37 +48,39 @@ class RateLimiter : public kit::ModalBlock {
     DeclareContinuousStates(width_);
   }
 
-  void Start(Context& ctx) override {
+  void Start(Context& ctx) const override {
     std::span<double> y = ctx.mutable_state();
     ModalBlock::Start(ctx);
     for (int i = 0; i < width_; ++i) y[i] = initial_.at(static_cast<size_t>(i));
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<const double> y = ctx.state();
     std::copy(y.begin(), y.end(), ctx.output(0).begin());
   }
 
-  void CalcDerivatives(Context& ctx) override {
+  void CalcDerivatives(Context& ctx) const override {
+    kit::ElementModes& modes = Modes(ctx);
     std::span<double> ydot = ctx.derivatives();
     for (int i = 0; i < width_; ++i) {
       const double s = Slope(ctx, i);
-      const int m = zero_crossing() ? modes_[static_cast<size_t>(i)] : Region(s, 0);
+      const int m = zero_crossing() ? modes[static_cast<size_t>(i)] : Region(s, 0);
       ydot[i] = m > 0 ? rising_ : (m < 0 ? falling_ : s);
     }
   }
 
-  bool UpdateModes(Context& ctx) override {
+  bool UpdateModes(Context& ctx) const override {
+    kit::ElementModes& modes = Modes(ctx);
     if (!zero_crossing()) return false;
     bool changed = false;
     for (int i = 0; i < width_; ++i) {
       const size_t k = static_cast<size_t>(i);
-      changed |= modes_.Follow(k, Region(Slope(ctx, i), modes_[k]), false, ctx.time());
+      changed |= modes.Follow(k, Region(Slope(ctx, i), modes[k]), false, ctx.time());
     }
     return changed;
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
     for (int i = 0; i < width_; ++i) {
       const double s = Slope(ctx, i);
       g[2 * i] = std::isfinite(rising_) ? s - rising_ : -1;
@@ -86,12 +88,13 @@ class RateLimiter : public kit::ModalBlock {
     }
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
+    kit::ElementModes& modes = Modes(ctx);
     for (int i = 0; i < width_; ++i) {
       const int up = directions[2 * i], low = directions[2 * i + 1];
       if (up == 0 && low == 0) continue;
       const int after = up > 0 ? 1 : (low < 0 ? -1 : 0);
-      modes_.Cross(static_cast<size_t>(i), Region(Slope(ctx, i), after), ctx.time());
+      modes.Cross(static_cast<size_t>(i), Region(Slope(ctx, i), after), ctx.time());
     }
   }
 
@@ -294,23 +297,29 @@ class Backlash : public Block {
   }
 
   void Setup() override {
-    elements_.assign(static_cast<size_t>(kit::ResolvedWidth(*this)), Element{});
-    if (zero_crossing_) DeclareZeroCrossings(2 * static_cast<int>(elements_.size()));
+    width_ = kit::ResolvedWidth(*this);
+    if (zero_crossing_) DeclareZeroCrossings(2 * width_);
   }
 
-  void Start(Context& /*ctx*/) override {
-    for (size_t i = 0; i < elements_.size(); ++i) elements_[i] = Element{.held = initial_.at(i)};
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
+
+  void Start(Context& ctx) const override {
+    std::vector<Element>& elements = ctx.data<Run>().elements;
+    elements.resize(static_cast<size_t>(width_));
+    for (size_t i = 0; i < elements.size(); ++i) elements[i] = Element{.held = initial_.at(i)};
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
+    std::vector<Element>& elements = ctx.data<Run>().elements;
     std::span<double> y = ctx.output(0);
-    for (size_t i = 0; i < elements_.size(); ++i) y[i] = Output(elements_[i], Input(ctx, i));
+    for (size_t i = 0; i < elements.size(); ++i) y[i] = Output(elements[i], Input(ctx, i));
   }
 
-  bool UpdateModes(Context& ctx) override {
+  bool UpdateModes(Context& ctx) const override {
+    std::vector<Element>& elements = ctx.data<Run>().elements;
     bool changed = false;
-    for (size_t i = 0; i < elements_.size(); ++i) {
-      Element& e = elements_[i];
+    for (size_t i = 0; i < elements.size(); ++i) {
+      Element& e = elements[i];
       const double u = Input(ctx, i);
       if (!zero_crossing_) {
         e.held = Output(e, u);  // the play operator, one major step at a time
@@ -331,9 +340,10 @@ class Backlash : public Block {
     return changed;
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
-    for (size_t i = 0; i < elements_.size(); ++i) {
-      const Element& e = elements_[i];
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
+    std::vector<Element>& elements = ctx.data<Run>().elements;
+    for (size_t i = 0; i < elements.size(); ++i) {
+      const Element& e = elements[i];
       const double u = Input(ctx, i);
       if (e.drive == Drive::kFree) {
         g[2 * i] = u - (e.held + half_);
@@ -347,9 +357,10 @@ class Backlash : public Block {
     }
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
-    for (size_t i = 0; i < elements_.size(); ++i) {
-      Element& e = elements_[i];
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
+    std::vector<Element>& elements = ctx.data<Run>().elements;
+    for (size_t i = 0; i < elements.size(); ++i) {
+      Element& e = elements[i];
       const double u = Input(ctx, i);
       const int d = directions[2 * i];
       if (e.drive == Drive::kFree) {
@@ -364,13 +375,14 @@ class Backlash : public Block {
   }
 
   // The input inside every accepted step, for the extremes of the driven elements.
-  void SampleHistory(Context& ctx) override {
-    for (size_t i = 0; i < elements_.size(); ++i)
-      if (elements_[i].drive != Drive::kFree) elements_[i].input.Add(ctx.time(), Input(ctx, i));
+  void SampleHistory(Context& ctx) const override {
+    std::vector<Element>& elements = ctx.data<Run>().elements;
+    for (size_t i = 0; i < elements.size(); ++i)
+      if (elements[i].drive != Drive::kFree) elements[i].input.Add(ctx.time(), Input(ctx, i));
   }
 
-  double HistorySpacing() const override {
-    for (const Element& e : elements_)
+  double HistorySpacing(const Context& ctx) const override {
+    for (const Element& e : ctx.data<Run>().elements)
       if (e.drive != Drive::kFree) return 0;  // as dense as the engine samples (64 a step)
     return kInfinity;
   }
@@ -382,6 +394,9 @@ class Backlash : public Block {
     double held = 0;         // the output while free
     double last_u = 0;       // driven: the input at the last major step
     ExtremeTracker input{};  // driven: the input's samples around its extreme so far
+  };
+  struct Run : BlockRunData {
+    std::vector<Element> elements;
   };
 
   static int Sign(const Element& e) { return e.drive == Drive::kUp ? 1 : -1; }
@@ -420,7 +435,7 @@ class Backlash : public Block {
   const bool zero_crossing_;
   const double half_;
   const kit::Broadcast initial_;
-  std::vector<Element> elements_;
+  int width_ = 0;
 };
 
 BlockTypeInfo BacklashInfo() {

@@ -36,19 +36,23 @@ class EdgeCountingSource : public Block {
     DeclareSampleTime(SampleTime::Continuous());
   }
 
-  void Start(Context& ctx) override {
-    passed_ = FirstEdgeNear(ctx.time());
-    Advance(ctx.time());
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
+
+  void Start(Context& ctx) const override {
+    long& passed = ctx.data<Run>().passed;
+    passed = FirstEdgeNear(ctx.time());
+    Advance(ctx.time(), passed);
   }
 
-  bool UpdateModes(Context& ctx) override {
-    const long before = passed_;
-    Advance(ctx.time());
-    return passed_ != before;
+  bool UpdateModes(Context& ctx) const override {
+    long& passed = ctx.data<Run>().passed;
+    const long before = passed;
+    Advance(ctx.time(), passed);
+    return passed != before;
   }
 
   double NextTimeEvent(const Context& ctx) const override {
-    long n = passed_;
+    long n = ctx.data<Run>().passed;
     while (EdgeTime(n) <= ctx.time()) ++n;
     return EdgeTime(n);
   }
@@ -59,13 +63,16 @@ class EdgeCountingSource : public Block {
   // An edge index at or before the first edge after t (a cheap estimate; Advance corrects it).
   virtual long FirstEdgeNear(double t) const = 0;
   // The number of edges at or before the current time (edge n has passed when t >= EdgeTime(n)).
-  long passed() const { return passed_; }
+  static long passed(const Context& ctx) { return ctx.data<Run>().passed; }
 
  private:
-  void Advance(double t) {
-    while (EdgeTime(passed_) <= t) ++passed_;
+  struct Run : BlockRunData {
+    long passed = 0;  // a mode, followed at major steps
+  };
+
+  void Advance(double t, long& passed) const {
+    while (EdgeTime(passed) <= t) ++passed;
   }
-  long passed_ = 0;
 };
 
 // ---- PulseGenerator ----
@@ -86,7 +93,9 @@ class PulseGenerator : public EdgeCountingSource {
     if (delay_ < 0) throw ParamError("delay", "must not be negative, got " + Fmt(delay_));
   }
 
-  void CalcOutputs(Context& ctx) override { ctx.output(0)[0] = passed() % 2 ? amplitude_ : 0; }
+  void CalcOutputs(Context& ctx) const override {
+    ctx.output(0)[0] = passed(ctx) % 2 ? amplitude_ : 0;
+  }
 
  private:
   static std::string Fmt(double x) { return FormatDouble(x); }
@@ -149,7 +158,7 @@ class SignalGenerator : public EdgeCountingSource {
     edge_spacing_ = (waveform_ == Waveform::kSquare ? std::numbers::pi : kTwoPi) / frequency_;
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     const double t = ctx.time();
     double y = 0;
     switch (waveform_) {
@@ -157,11 +166,11 @@ class SignalGenerator : public EdgeCountingSource {
         y = std::sin(frequency_ * t);
         break;
       case Waveform::kSquare:
-        y = passed() % 2 ? 1 : -1;  // edge 0 (t = 0) is a rise
+        y = passed(ctx) % 2 ? 1 : -1;  // edge 0 (t = 0) is a rise
         break;
       case Waveform::kSawtooth:
         // The tooth that started at the last edge passed: -1 there, rising to +1.
-        y = 2 * (t - EdgeTime(passed() - 1)) / edge_spacing_ - 1;
+        y = 2 * (t - EdgeTime(passed(ctx) - 1)) / edge_spacing_ - 1;
         break;
     }
     ctx.output(0)[0] = amplitude_ * y;
@@ -221,7 +230,7 @@ class Chirp : public Block {
     DeclareMaxStep(f_max > 0 ? std::min(1 / f_max / 4, 2 * target_time_) : 2 * target_time_);
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     const double t = ctx.time();
     ctx.output(0)[0] = std::sin(kTwoPi * (f0_ + (f1_ - f0_) * t / (2 * target_time_)) * t);
   }

@@ -40,34 +40,37 @@ class Switch : public kit::ModalBlock {
   }
 
   // One mode per output element; a control of width 1 switches every element.
-  bool UpdateModes(Context& ctx) override {
+  bool UpdateModes(Context& ctx) const override {
+    kit::ElementModes& modes = Modes(ctx);
     if (!zero_crossing()) return false;
     bool changed = false;
-    for (size_t i = 0; i < modes_.size(); ++i) {
+    for (size_t i = 0; i < modes.size(); ++i) {
       double g = Distance(kit::Element(ctx.input(1), i));
-      changed |= modes_.Follow(i, Passes(g), g == 0, ctx.time());
+      changed |= modes.Follow(i, Passes(g), g == 0, ctx.time());
     }
     return changed;
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
     for (size_t i = 0; i < g.size(); ++i) g[i] = Distance(kit::Element(ctx.input(1), i));
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
-    for (size_t i = 0; i < modes_.size(); ++i) {
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
+    kit::ElementModes& modes = Modes(ctx);
+    for (size_t i = 0; i < modes.size(); ++i) {
       if (directions[i] == 0) continue;
       double g = Distance(kit::Element(ctx.input(1), i));
       // Exactly on the threshold: the criterion as it holds just after the crossing.
-      modes_.Cross(i, Passes(g != 0 ? g : directions[i]), ctx.time());
+      modes.Cross(i, Passes(g != 0 ? g : directions[i]), ctx.time());
     }
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
+    kit::ElementModes& modes = Modes(ctx);
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i) {
       bool first =
-          zero_crossing() ? modes_[i] != 0 : Passes(Distance(kit::Element(ctx.input(1), i)));
+          zero_crossing() ? modes[i] != 0 : Passes(Distance(kit::Element(ctx.input(1), i)));
       y[i] = kit::Element(ctx.input(first ? 0 : 2), i);
     }
   }
@@ -91,7 +94,7 @@ class Switch : public kit::ModalBlock {
 
   const Criterion criterion_;
   const double threshold_;
-  // modes_: per element, 1 passes in1, 0 passes in3
+  // the modes: per element, 1 passes in1, 0 passes in3
 };
 
 BlockTypeInfo SwitchInfo() {
@@ -160,17 +163,19 @@ class MinMax : public Block {
   void Setup() override {
     width_ = kit::ResolvedWidth(*this);
     candidates_ = inputs().size() == 1 ? inputs()[0].width : static_cast<int>(inputs().size());
-    selected_.assign(static_cast<size_t>(width_), 0);
     if (zero_crossing_) DeclareZeroCrossings(width_ * candidates_);
   }
 
-  void Start(Context& /*ctx*/) override { std::fill(selected_.begin(), selected_.end(), 0); }
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
 
-  bool UpdateModes(Context& ctx) override {
+  void Start(Context& ctx) const override { ctx.data<Run>().selected.assign(width_, 0); }
+
+  bool UpdateModes(Context& ctx) const override {
+    std::vector<int>& selected = ctx.data<Run>().selected;
     if (!zero_crossing_) return false;
     bool changed = false;
     for (int i = 0; i < width_; ++i) {
-      int& s = selected_[static_cast<size_t>(i)];
+      int& s = selected[static_cast<size_t>(i)];
       int best = Extreme(ctx, i);
       if (Value(ctx, i, best) == Value(ctx, i, s)) continue;  // a tie keeps the selection
       s = best;
@@ -179,38 +184,44 @@ class MinMax : public Block {
     return changed;
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
+    const std::vector<int>& selected = ctx.data<Run>().selected;
     for (int i = 0; i < width_; ++i) {
-      const double selected = Value(ctx, i, selected_[static_cast<size_t>(i)]);
+      const double value = Value(ctx, i, selected[static_cast<size_t>(i)]);
       for (int k = 0; k < candidates_; ++k) {
-        double margin = max_ ? selected - Value(ctx, i, k) : Value(ctx, i, k) - selected;
+        double margin = max_ ? value - Value(ctx, i, k) : Value(ctx, i, k) - value;
         g[static_cast<size_t>(i * candidates_ + k)] =
-            k == selected_[static_cast<size_t>(i)] ? 1 : margin;
+            k == selected[static_cast<size_t>(i)] ? 1 : margin;
       }
     }
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
+    std::vector<int>& selected = ctx.data<Run>().selected;
     for (int i = 0; i < width_; ++i) {
       // The overtaking candidates (margin falling through zero); the most extreme one wins.
-      int s = selected_[static_cast<size_t>(i)];
+      int s = selected[static_cast<size_t>(i)];
       for (int k = 0; k < candidates_; ++k) {
         if (directions[static_cast<size_t>(i * candidates_ + k)] >= 0) continue;
-        if (s == selected_[static_cast<size_t>(i)] || Better(Value(ctx, i, k), Value(ctx, i, s)))
+        if (s == selected[static_cast<size_t>(i)] || Better(Value(ctx, i, k), Value(ctx, i, s)))
           s = k;
       }
-      selected_[static_cast<size_t>(i)] = s;
+      selected[static_cast<size_t>(i)] = s;
     }
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
+    std::vector<int>& selected = ctx.data<Run>().selected;
     std::span<double> y = ctx.output(0);
     for (int i = 0; i < width_; ++i)
       y[static_cast<size_t>(i)] =
-          Value(ctx, i, zero_crossing_ ? selected_[static_cast<size_t>(i)] : Extreme(ctx, i));
+          Value(ctx, i, zero_crossing_ ? selected[static_cast<size_t>(i)] : Extreme(ctx, i));
   }
 
  private:
+  struct Run : BlockRunData {
+    std::vector<int> selected;  // per output element: the candidate passed on
+  };
   // Candidate k of output element i.
   double Value(const Context& ctx, int i, int k) const {
     if (inputs().size() == 1) return ctx.input(0)[static_cast<size_t>(k)];
@@ -227,7 +238,6 @@ class MinMax : public Block {
   const bool max_;
   const bool zero_crossing_;
   int width_ = 0, candidates_ = 0;
-  std::vector<int> selected_;  // per output element: the candidate passed on
 };
 
 BlockTypeInfo MinMaxInfo() {

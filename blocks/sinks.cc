@@ -54,7 +54,7 @@ class Scope : public Block {
 
   // Each input keeps the width of what feeds it; nothing ties them together.
   void PropagateWidths(WidthContext& /*ctx*/) override {}
-  void CalcOutputs(Context& /*ctx*/) override {}
+  void CalcOutputs(Context& /*ctx*/) const override {}
 };
 
 BlockTypeInfo ScopeInfo() {
@@ -88,7 +88,7 @@ class Terminator : public Block {
   explicit Terminator(const BlockParams& /*params*/) { DeclareInput("in"); }
 
   void PropagateWidths(WidthContext& /*ctx*/) override {}
-  void CalcOutputs(Context& /*ctx*/) override {}
+  void CalcOutputs(Context& /*ctx*/) const override {}
 };
 
 BlockTypeInfo TerminatorInfo() {
@@ -123,9 +123,9 @@ class Stop : public Block {
     if (zero_crossing_) DeclareZeroCrossings(inputs().at(0).width);
   }
 
-  void CalcOutputs(Context& /*ctx*/) override {}
+  void CalcOutputs(Context& /*ctx*/) const override {}
 
-  bool UpdateModes(Context& ctx) override {
+  bool UpdateModes(Context& ctx) const override {
     std::span<const double> u = ctx.input(0);
     for (size_t i = 0; i < u.size(); ++i)
       if (u[i] > 0) {
@@ -135,12 +135,12 @@ class Stop : public Block {
     return false;
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override {
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
     std::span<const double> u = ctx.input(0);
     for (size_t i = 0; i < g.size(); ++i) g[i] = u[i];
   }
 
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
     for (size_t i = 0; i < directions.size(); ++i)
       if (directions[i] > 0) {
         RequestStop(ctx, i);

@@ -37,7 +37,7 @@ class Constant : public Block {
     DeclareSampleTime(SampleTime::Constant());
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<double> y = ctx.output(0);
     for (size_t i = 0; i < y.size(); ++i) y[i] = value_[static_cast<Eigen::Index>(i)];
   }
@@ -77,24 +77,32 @@ class Step : public Block {
     DeclareSampleTime(SampleTime::Continuous());
   }
 
-  void Start(Context& ctx) override { on_ = ctx.time() >= time_; }
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
 
-  bool UpdateModes(Context& ctx) override {
+  void Start(Context& ctx) const override { ctx.data<Run>().on = ctx.time() >= time_; }
+
+  bool UpdateModes(Context& ctx) const override {
     bool on = ctx.time() >= time_;
-    bool changed = on != on_;
-    on_ = on;
+    bool& was_on = ctx.data<Run>().on;
+    bool changed = on != was_on;
+    was_on = on;
     return changed;
   }
 
-  void CalcOutputs(Context& ctx) override { ctx.output(0)[0] = on_ ? after_ : before_; }
+  void CalcOutputs(Context& ctx) const override {
+    ctx.output(0)[0] = ctx.data<Run>().on ? after_ : before_;
+  }
 
   double NextTimeEvent(const Context& ctx) const override {
     return ctx.time() < time_ ? time_ : kInfinity;
   }
 
  private:
+  struct Run : BlockRunData {
+    bool on = false;  // the level, a mode: after the step
+  };
+
   const double time_, before_, after_;
-  bool on_ = false;
 };
 
 BlockTypeInfo StepInfo() {
@@ -131,17 +139,21 @@ class Ramp : public Block {
     DeclareSampleTime(SampleTime::Continuous());
   }
 
-  void Start(Context& ctx) override { started_ = ctx.time() >= start_; }
+  std::unique_ptr<BlockRunData> NewRunData() const override { return std::make_unique<Run>(); }
 
-  bool UpdateModes(Context& ctx) override {
+  void Start(Context& ctx) const override { ctx.data<Run>().started = ctx.time() >= start_; }
+
+  bool UpdateModes(Context& ctx) const override {
     bool started = ctx.time() >= start_;
-    bool changed = started != started_;
-    started_ = started;
+    bool& was_started = ctx.data<Run>().started;
+    bool changed = started != was_started;
+    was_started = started;
     return changed;
   }
 
-  void CalcOutputs(Context& ctx) override {
-    ctx.output(0)[0] = started_ ? initial_ + slope_ * (ctx.time() - start_) : initial_;
+  void CalcOutputs(Context& ctx) const override {
+    ctx.output(0)[0] =
+        ctx.data<Run>().started ? initial_ + slope_ * (ctx.time() - start_) : initial_;
   }
 
   double NextTimeEvent(const Context& ctx) const override {
@@ -149,8 +161,11 @@ class Ramp : public Block {
   }
 
  private:
+  struct Run : BlockRunData {
+    bool started = false;  // a mode
+  };
+
   const double slope_, start_, initial_;
-  bool started_ = false;
 };
 
 BlockTypeInfo RampInfo() {
@@ -194,7 +209,7 @@ class Sine : public Block {
     if (frequency_ != 0 && amplitude_ != 0) DeclareMaxStep(kQuarterTurn / std::abs(frequency_));
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     ctx.output(0)[0] = bias_ + amplitude_ * std::sin(frequency_ * ctx.time() + phase_);
   }
 
@@ -233,7 +248,7 @@ class Clock : public Block {
     DeclareSampleTime(SampleTime::Continuous());
   }
 
-  void CalcOutputs(Context& ctx) override { ctx.output(0)[0] = ctx.time(); }
+  void CalcOutputs(Context& ctx) const override { ctx.output(0)[0] = ctx.time(); }
 };
 
 BlockTypeInfo ClockInfo() {

@@ -80,17 +80,17 @@ class Twbmr : public Block {
 
   void Setup() override { DeclareContinuousStates(4, {"x", "xdot", "theta", "thetadot"}); }
 
-  void Start(Context& ctx) override {
+  void Start(Context& ctx) const override {
     std::span<double> x = ctx.mutable_state();
     std::copy(initial_, initial_ + 4, x.begin());
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     std::span<const double> x = ctx.state();
     for (int j = 0; j < 4; ++j) ctx.output(j)[0] = x[static_cast<size_t>(j)];
   }
 
-  void CalcDerivatives(Context& ctx) override {
+  void CalcDerivatives(Context& ctx) const override {
     std::span<const double> x = ctx.state();
     const double xd = x[1], th = x[2], thd = x[3];
     const double Va = ctx.input_scalar(0), F = ctx.input_scalar(1);
@@ -219,41 +219,53 @@ class SlidingMode : public Block {
   void PropagateWidths(WidthContext& /*ctx*/) override {}
 
   void Setup() override {
-    if (!zero_crossing_) return;
-    sgn_.Resize(1);
-    DeclareZeroCrossings(1);
+    if (zero_crossing_) DeclareZeroCrossings(1);
   }
 
-  void Start(Context& /*ctx*/) override {
-    sgn_.Reset();
-    changed_at_ = std::nan("");
+  std::unique_ptr<BlockRunData> NewRunData() const override {
+    if (!zero_crossing_) return nullptr;
+    auto run = std::make_unique<Run>();
+    run->sgn.Resize(1);
+    return run;
+  }
+
+  void Start(Context& ctx) const override {
+    if (!zero_crossing_) return;
+    Run& r = ctx.data<Run>();
+    r.sgn.Reset();
+    r.changed_at = std::nan("");
+    r.visited = 0;
   }
 
   // Right after a located crossing, s may sit at exactly zero: it keeps the crossing's direction.
-  bool UpdateModes(Context& ctx) override {
+  bool UpdateModes(Context& ctx) const override {
     if (!zero_crossing_) return false;
-    const int before = sgn_[0];
-    const bool changed = sgn_.Follow(ctx.input(0), ctx.time());
-    if (changed) CheckConsistent(ctx, before);
+    Run& r = ctx.data<Run>();
+    const int before = r.sgn[0];
+    const bool changed = r.sgn.Follow(ctx.input(0), ctx.time());
+    if (changed) CheckConsistent(ctx, r, before);
     return changed;
   }
 
-  void CalcZeroCrossings(Context& ctx, std::span<double> g) override { g[0] = ctx.input_scalar(0); }
-
-  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) override {
-    if (!zero_crossing_) return;
-    const int before = sgn_[0];
-    sgn_.Cross(ctx.input(0), directions, ctx.time());
-    if (sgn_[0] != before) CheckConsistent(ctx, before);
+  void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
+    g[0] = ctx.input_scalar(0);
   }
 
-  void CalcOutputs(Context& ctx) override {
+  void HandleZeroCrossing(Context& ctx, std::span<const int> directions) const override {
+    if (!zero_crossing_) return;
+    Run& r = ctx.data<Run>();
+    const int before = r.sgn[0];
+    r.sgn.Cross(ctx.input(0), directions, ctx.time());
+    if (r.sgn[0] != before) CheckConsistent(ctx, r, before);
+  }
+
+  void CalcOutputs(Context& ctx) const override {
     const double s = ctx.input_scalar(0), ueq = ctx.input_scalar(1);
     double sw;
     if (boundary_ > 0) {
       sw = std::clamp(s / boundary_, -1.0, 1.0);
     } else if (zero_crossing_) {
-      sw = sgn_[0];
+      sw = ctx.data<Run>().sgn[0];
     } else {
       sw = kit::SignOf(s);
     }
@@ -261,6 +273,12 @@ class SlidingMode : public Block {
   }
 
  private:
+  struct Run : BlockRunData {
+    kit::SignModes sgn;                // sgn(s) as frozen at the last major step or event
+    double changed_at = std::nan("");  // the instant of the last change of sgn(s)
+    unsigned visited = 0;              // the values sgn(s) took at that instant, as bits
+  };
+
   // sgn(s) just changed from `before`, at ctx.time(). When s depends on u at the same instant
   // (an algebraic loop through sgn: s = u, or s computed from u by blocks with feedthrough),
   // each value of sgn may give an s of the other sign: the mode would change back at the same
@@ -268,13 +286,13 @@ class SlidingMode : public Block {
   // every step, a wrong answer. Filippov's solution slides on s = 0 with sgn(s) the
   // equivalent value that holds s there, which the block cannot compute from inside the loop:
   // a mode that comes back at one instant is an error that says why.
-  void CheckConsistent(const Context& ctx, int before) {
+  void CheckConsistent(const Context& ctx, Run& r, int before) const {
     const auto bit = [](int mode) { return 1u << static_cast<unsigned>(mode + 1); };
-    if (ctx.time() != changed_at_) {
-      changed_at_ = ctx.time();
-      visited_ = bit(before);
+    if (ctx.time() != r.changed_at) {
+      r.changed_at = ctx.time();
+      r.visited = bit(before);
     }
-    if ((visited_ & bit(sgn_[0])) != 0)
+    if ((r.visited & bit(r.sgn[0])) != 0)
       throw SimulationError(
           ctx.time(),
           label_ +
@@ -283,15 +301,12 @@ class SlidingMode : public Block {
               "(the loop slides on s = 0, which needs the equivalent control). Put a state or "
               "a delay in the loop, or give the block a boundary > 0 (sat(s/boundary) instead "
               "of sgn)");
-    visited_ |= bit(sgn_[0]);
+    r.visited |= bit(r.sgn[0]);
   }
 
   const std::string label_;
   const double gain_, boundary_;
-  const bool zero_crossing_;          // a ZC mode is kept only for the discontinuous law
-  double changed_at_ = std::nan("");  // the instant of the last change of sgn(s)
-  unsigned visited_ = 0;              // the values sgn(s) took at that instant, as bits
-  kit::SignModes sgn_;                // sgn(s) as frozen at the last major step or event
+  const bool zero_crossing_;  // a ZC mode is kept only for the discontinuous law
 };
 
 BlockTypeInfo SlidingModeInfo() {

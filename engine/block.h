@@ -27,11 +27,16 @@
 // steps use the mode of the last major step, so the right-hand side stays smooth and a
 // discontinuity happens only at a located event, where the engine re-initialises the solver.
 //
-// Everything that changes during a run lives in the block object and is reset by Start(), so a
-// compiled diagram can be run again.
+// A block is immutable once compiled: every run-time call is const. Everything a run changes
+// that is not a continuous state (modes, discrete states, histories, generators, scratch
+// buffers, expression evaluators) lives in the block's run data, a BlockRunData the block makes
+// in NewRunData() and reaches through ctx.data<T>(); each run owns its own, so one compiled
+// diagram can be run from many threads at once. Start() initialises the run data.
 #pragma once
 
+#include <cassert>
 #include <limits>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -78,6 +83,14 @@ struct OutputPort {
   int width = kInheritedWidth;
 };
 
+// What one run of one block changes, besides its continuous states: a block that has any
+// derives a struct from this and returns a new one from Block::NewRunData(). The engine makes
+// one per block for each run (in the run's Evaluator::Start, before Block::Start), owns it for
+// the run, and hands it to every run-time call through Context::data<T>().
+struct BlockRunData {
+  virtual ~BlockRunData() = default;
+};
+
 // A block's view of the run, handed to every run-time call.
 class Context {
  public:
@@ -121,14 +134,24 @@ class Context {
   // Ends the run at the current instant; `failure` makes the exit status 1.
   void RequestStop(bool failure, const std::string& message) const;
 
+  // This block's run data (made by its NewRunData()), as the type T it made. Inline: blocks
+  // reach it in every evaluation, one pointer away.
+  template <class T>
+  T& data() const {
+    assert(dynamic_cast<T*>(data_) != nullptr);
+    return *static_cast<T*>(data_);
+  }
+
   // Engine use: wiring of this context.
   void Wire(RunState* run, std::vector<const double*> inputs, std::vector<int> in_widths,
             std::vector<double*> outputs, std::vector<int> out_widths, int state_offset,
             int num_states, int rate_index, int block_index);
+  void SetRunData(BlockRunData* data) { data_ = data; }
   int state_offset() const { return state_offset_; }
 
  private:
   RunState* run_ = nullptr;
+  BlockRunData* data_ = nullptr;
   std::vector<const double*> inputs_;
   std::vector<int> in_widths_;
   std::vector<double*> outputs_;
@@ -190,25 +213,28 @@ class Block {
   virtual void Setup() {}
 
   // ---- run time ----
-  virtual void Start(Context& /*ctx*/) {}
-  virtual void CalcOutputs(Context& ctx) = 0;
-  virtual void CalcDerivatives(Context& /*ctx*/) {}
-  virtual void CalcZeroCrossings(Context& /*ctx*/, std::span<double> /*g*/) {}
+  // A new run data for one run (null: the block changes nothing but its continuous states).
+  // Called after Setup(), once per run; it may size its buffers from the resolved widths.
+  virtual std::unique_ptr<BlockRunData> NewRunData() const { return nullptr; }
+  virtual void Start(Context& /*ctx*/) const {}
+  virtual void CalcOutputs(Context& ctx) const = 0;
+  virtual void CalcDerivatives(Context& /*ctx*/) const {}
+  virtual void CalcZeroCrossings(Context& /*ctx*/, std::span<double> /*g*/) const {}
   // Returns true when a mode changed (the engine then re-initialises the solver).
-  virtual bool UpdateModes(Context& /*ctx*/) { return false; }
+  virtual bool UpdateModes(Context& /*ctx*/) const { return false; }
   // `directions[i]` is +1 (g_i rose through zero), -1 (fell) or 0 (this function had no root).
-  virtual void HandleZeroCrossing(Context& /*ctx*/, std::span<const int> /*directions*/) {}
-  virtual void OnSampleHit(Context& /*ctx*/) {}
-  virtual void UpdateDiscrete(Context& /*ctx*/) {}
-  virtual void CompleteMajorStep(Context& /*ctx*/) {}
+  virtual void HandleZeroCrossing(Context& /*ctx*/, std::span<const int> /*directions*/) const {}
+  virtual void OnSampleHit(Context& /*ctx*/) const {}
+  virtual void UpdateDiscrete(Context& /*ctx*/) const {}
+  virtual void CompleteMajorStep(Context& /*ctx*/) const {}
   // The next instant strictly after ctx.time() the solver must land on, or kInfinity.
   virtual double NextTimeEvent(const Context& /*ctx*/) const { return kInfinity; }
   // Blocks that DeclareHistory(): record the inputs at ctx.time(), a point of the step just
   // accepted (outputs computed with frozen modes, ctx.is_major_step() false). The points of one
   // step come in time order, the step's end last.
-  virtual void SampleHistory(Context& /*ctx*/) {}
+  virtual void SampleHistory(Context& /*ctx*/) const {}
   // The spacing of those points the block wants in the next step, in seconds (kInfinity: any).
-  virtual double HistorySpacing() const { return kInfinity; }
+  virtual double HistorySpacing(const Context& /*ctx*/) const { return kInfinity; }
 
   // ---- what the block declared (read by the engine) ----
   const std::vector<InputPort>& inputs() const { return inputs_; }

@@ -7,7 +7,7 @@
 
 namespace wiresim {
 
-Evaluator::Evaluator(CompiledDiagram& cd) : cd_(cd) {
+Evaluator::Evaluator(const CompiledDiagram& cd) : cd_(cd), defaults_(cd.defaults) {
   signals_.assign(cd.signal_buffer_size, 0.0);
   run_.rate_hit.assign(cd.rates.size(), 0);
   const auto& blocks = cd.flat.blocks;
@@ -19,7 +19,7 @@ Evaluator::Evaluator(CompiledDiagram& cd) : cd_(cd) {
     for (size_t i = 0; i < info.input_signals.size(); ++i) {
       int s = info.input_signals[i];
       in.push_back(s >= 0 ? signals_.data() + cd.signals[s].offset
-                          : cd.defaults.data() + info.default_offsets[i]);
+                          : defaults_.data() + info.default_offsets[i]);
     }
     for (const SelfFedCopy& copy : self_fed_[b]) in[copy.input] = self_fed_values_.data() + copy.to;
     std::vector<double*> out;
@@ -56,7 +56,7 @@ void Evaluator::BuildSchedule() {
       continue;
     }
     const int b = item.block;
-    Block* block = cd_.flat.blocks[b].block.get();
+    const Block* block = cd_.flat.blocks[b].block.get();
     if (cd_.info[b].resolved.kind == SampleTime::Kind::kConstant || block->outputs().empty())
       continue;
     minor_calls_.push_back({block, &contexts_[b], -1});
@@ -127,6 +127,12 @@ void Evaluator::Start(double t0, std::vector<double>& x) {
   run_.stop_requested = false;
   std::fill(run_.rate_hit.begin(), run_.rate_hit.end(), 0);
   BuildSchedule();  // the block instances of this run
+  // This run's data of every block, new: nothing of an earlier run survives.
+  run_data_.resize(contexts_.size());
+  for (size_t b = 0; b < contexts_.size(); ++b) {
+    run_data_[b] = cd_.flat.blocks[b].block->NewRunData();
+    contexts_[b].SetRunData(run_data_[b].get());
+  }
   for (size_t b = 0; b < contexts_.size(); ++b) cd_.flat.blocks[b].block->Start(contexts_[b]);
   run_.x_mutable = nullptr;
   for (LoopWork& w : loop_work_) w.have_jacobian = false;
@@ -141,7 +147,7 @@ void Evaluator::Start(double t0, std::vector<double>& x) {
   }
 }
 
-bool Evaluator::UpdateModesOf(int b, Block& block) {
+bool Evaluator::UpdateModesOf(int b, const Block& block) {
   if (!block.UpdateModes(contexts_[b])) return false;
   if (keep_mode_changes_ && (mode_changes_.empty() || mode_changes_.back() != b))
     mode_changes_.push_back(b);
@@ -149,7 +155,7 @@ bool Evaluator::UpdateModesOf(int b, Block& block) {
 }
 
 void Evaluator::EvaluateBlock(int b, bool major, bool* modes_changed) {
-  Block& block = *cd_.flat.blocks[b].block;
+  const Block& block = *cd_.flat.blocks[b].block;
   if (major && UpdateModesOf(b, block)) *modes_changed = true;
   block.CalcOutputs(contexts_[b]);
 }
@@ -190,7 +196,7 @@ bool Evaluator::CalcOutputsMajor() {
     const int b = item.block;
     const CompiledBlock& info = cd_.info[b];
     if (info.resolved.kind == SampleTime::Kind::kConstant) continue;
-    Block& block = *cd_.flat.blocks[b].block;
+    const Block& block = *cd_.flat.blocks[b].block;
     const bool own = UpdateModesOf(b, block);
     changed = changed || own;
     if (!(own || recompute || info.rate_index >= 0)) continue;
@@ -208,7 +214,7 @@ void Evaluator::CalcDerivatives(double* xdot) {
 
 void Evaluator::CalcZeroCrossings(double* g) {
   for (int b : zc_blocks_) {
-    Block& block = *cd_.flat.blocks[b].block;
+    const Block& block = *cd_.flat.blocks[b].block;
     block.CalcZeroCrossings(
         contexts_[b], {g + cd_.info[b].zc_offset, static_cast<size_t>(block.num_zero_crossings())});
   }
@@ -219,7 +225,7 @@ int Evaluator::HandleZeroCrossings(const std::vector<int>& directions, double* x
   run_.x_mutable = x_mutable;
   int first = -1;
   for (int b : zc_blocks_) {
-    Block& block = *cd_.flat.blocks[b].block;
+    const Block& block = *cd_.flat.blocks[b].block;
     std::span<const int> dirs(directions.data() + cd_.info[b].zc_offset,
                               static_cast<size_t>(block.num_zero_crossings()));
     bool any = false;
@@ -277,7 +283,7 @@ void Evaluator::SampleHistory() {
 double Evaluator::HistorySpacing() const {
   double spacing = kInfinity;
   for (int b : history_blocks_)
-    spacing = std::min(spacing, cd_.flat.blocks[b].block->HistorySpacing());
+    spacing = std::min(spacing, cd_.flat.blocks[b].block->HistorySpacing(contexts_[b]));
   return spacing;
 }
 
@@ -306,7 +312,7 @@ std::span<const double> Evaluator::input(int block, int port) const {
 
 std::span<double> Evaluator::input_default(int block, int port) {
   const CompiledBlock& info = cd_.info[block];
-  return {cd_.defaults.data() + info.default_offsets[port],
+  return {defaults_.data() + info.default_offsets[port],
           static_cast<size_t>(info.input_widths[port])};
 }
 

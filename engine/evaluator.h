@@ -1,8 +1,14 @@
 // Evaluates a compiled diagram at one instant: outputs in execution order (algebraic loops
 // solved by Newton's method), derivatives, zero-crossing functions, and the major-step hooks.
 // The solvers drive it; it knows nothing of time stepping.
+//
+// An Evaluator is one run's context: it owns everything the run changes (the signals, the
+// blocks' contexts and run data, the defaults of unconnected inputs, the loops' Newton state)
+// and only reads the compiled diagram, so any number of evaluators may run one diagram at once,
+// each on its own thread.
 #pragma once
 
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -15,9 +21,8 @@ namespace wiresim {
 
 class Evaluator {
  public:
-  explicit Evaluator(CompiledDiagram& cd);
+  explicit Evaluator(const CompiledDiagram& cd);
 
-  CompiledDiagram& diagram() { return cd_; }
   const CompiledDiagram& diagram() const { return cd_; }
   RunState& run() { return run_; }
 
@@ -63,7 +68,7 @@ class Evaluator {
   // The value of an output port, for recording and analysis.
   std::span<const double> output(int block, int port) const;
   std::span<const double> input(int block, int port) const;
-  // Writable defaults of an unconnected input (root Inports: linearization inputs).
+  // Writable defaults of an unconnected input (root Inports: linearization inputs), this run's.
   std::span<double> input_default(int block, int port);
 
   long loop_iterations() const { return loop_iterations_; }
@@ -73,7 +78,7 @@ class Evaluator {
   // Built from the compiled diagram at construction and again at every Start, so that a block
   // instance swapped between runs (parameter re-binding) is the one called.
   struct Call {
-    Block* block;
+    const Block* block;
     Context* ctx;
     int loop;
   };
@@ -81,7 +86,8 @@ class Evaluator {
   std::vector<char> BlocksUpstreamOfStates() const;
   void RunMinor(const std::vector<Call>& calls);
   void EvaluateBlock(int b, bool major, bool* modes_changed);
-  bool UpdateModesOf(int b, Block& block);  // true when a mode changed (and noted for the log)
+  bool UpdateModesOf(int b,
+                     const Block& block);  // true when a mode changed (and noted for the log)
   // The aliasing rule (evaluator.cc): self-fed feedthrough inputs read a copy.
   struct SelfFedCopy {
     int input;  // the block's input index
@@ -106,11 +112,13 @@ class Evaluator {
   void LoopResidual(const AlgebraicLoop& loop, const Eigen::VectorXd& z, Eigen::VectorXd* r);
   void UpdateJacobian(const AlgebraicLoop& loop, LoopWork& w);
 
-  CompiledDiagram& cd_;
+  const CompiledDiagram& cd_;
   RunState run_;
   std::vector<double> signals_;
+  std::vector<double> defaults_;  // this run's copy of CompiledDiagram::defaults
   std::vector<Context> contexts_;
-  std::vector<std::vector<SelfFedCopy>> self_fed_;  // per block, usually empty
+  std::vector<std::unique_ptr<BlockRunData>> run_data_;  // per block, this run's (or null)
+  std::vector<std::vector<SelfFedCopy>> self_fed_;       // per block, usually empty
   std::vector<double> self_fed_values_;
   std::vector<LoopWork> loop_work_;
   std::vector<int> derivative_blocks_, zc_blocks_, discrete_blocks_, history_blocks_;

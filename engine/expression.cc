@@ -335,10 +335,28 @@ CompiledExpression::~CompiledExpression() = default;
 CompiledExpression::CompiledExpression(CompiledExpression&&) noexcept = default;
 CompiledExpression& CompiledExpression::operator=(CompiledExpression&&) noexcept = default;
 
+CompiledExpression CompiledExpression::Clone() const {
+  CompiledExpression copy;
+  copy.parser_ = std::make_unique<mu::Parser>(*parser_);
+  copy.used_ = used_;
+  return copy;
+}
+
 void CompiledExpression::Bind(const std::string& name, double* storage) {
   if (!Uses(name)) return;
   parser_->DefineVar(name, storage);
   parser_->Eval();  // re-parse with the new binding now rather than in the hot path
+}
+
+void CompiledExpression::Bind(const std::vector<std::string>& names,
+                              const std::vector<double*>& storage) {
+  bool bound = false;
+  for (size_t i = 0; i < names.size(); ++i) {
+    if (!Uses(names[i])) continue;
+    parser_->DefineVar(names[i], storage[i]);
+    bound = true;
+  }
+  if (bound) parser_->Eval();  // re-parse with the new bindings now rather than in the hot path
 }
 
 bool CompiledExpression::Uses(const std::string& name) const {

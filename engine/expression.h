@@ -66,12 +66,20 @@ class CompiledExpression {
   CompiledExpression(CompiledExpression&&) noexcept;
   CompiledExpression& operator=(CompiledExpression&&) noexcept;
 
+  // An independent copy with the same bindings (a run's own evaluator: muparser keeps its
+  // evaluation stack in the parser, so one parser must not evaluate on two threads at once).
+  CompiledExpression Clone() const;
+
   // Binds variable `name` (one of those given at construction) to `*storage`.
   void Bind(const std::string& name, double* storage);
+  // Binds names[i] to storage[i], all at once: one parse of the expression, not one per name.
+  void Bind(const std::vector<std::string>& names, const std::vector<double*>& storage);
   bool Uses(const std::string& name) const;
   double Evaluate() const;
 
  private:
+  CompiledExpression() = default;
+
   std::unique_ptr<mu::Parser> parser_;
   std::vector<std::string> used_;
 };

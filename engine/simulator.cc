@@ -37,7 +37,7 @@ constexpr double kChecksPerSpan = 400;
 
 class Simulator::Impl {
  public:
-  Impl(CompiledDiagram& cd, RunOptions options)
+  Impl(const CompiledDiagram& cd, RunOptions options)
       : cd_(cd),
         s_(cd.settings()),
         options_(std::move(options)),
@@ -631,7 +631,7 @@ class Simulator::Impl {
     if (log_ != nullptr) log_->Flush();
   }
 
-  CompiledDiagram& cd_;
+  const CompiledDiagram& cd_;
   SimulationSettings s_;
   RunOptions options_;
   Evaluator ev_;
@@ -665,7 +665,7 @@ class Simulator::Impl {
   long rows_since_check_ = 0;
 };
 
-Simulator::Simulator(CompiledDiagram& cd, RunOptions options)
+Simulator::Simulator(const CompiledDiagram& cd, RunOptions options)
     : impl_(std::make_unique<Impl>(cd, std::move(options))) {}
 Simulator::~Simulator() = default;
 SimulationStats Simulator::Run() { return impl_->Run(); }

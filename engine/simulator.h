@@ -63,7 +63,7 @@ class InterruptedError : public std::runtime_error {
 
 class Simulator {
  public:
-  Simulator(CompiledDiagram& cd, RunOptions options);
+  Simulator(const CompiledDiagram& cd, RunOptions options);
   ~Simulator();
 
   // Runs to the stop time. Throws SimulationError (exit 1) or InterruptedError; the CSV rows

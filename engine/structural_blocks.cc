@@ -11,7 +11,7 @@ namespace {
 // Copies its one input to its one output: what Inport and Outport do at run time.
 class PassThrough : public Block {
  public:
-  void CalcOutputs(Context& ctx) override {
+  void CalcOutputs(Context& ctx) const override {
     auto u = ctx.input(0);
     std::copy(u.begin(), u.end(), ctx.output(0).begin());
   }

@@ -115,6 +115,12 @@ void BlockHarness::Wire() {
   xdot_.assign(x_.size(), 0.0);
   const int rate = block_->sample_time().kind == SampleTime::Kind::kDiscrete ? 0 : -1;
   ctx_.Wire(&run_, in_ptrs, in_widths, out_ptrs, out_widths, 0, block_->num_states(), rate, 0);
+  NewRunData();
+}
+
+void BlockHarness::NewRunData() {
+  data_ = block_->NewRunData();
+  ctx_.SetRunData(data_.get());
 }
 
 void BlockHarness::Start(double t0) {
@@ -122,6 +128,7 @@ void BlockHarness::Start(double t0) {
   run_.x = x_.data();
   run_.x_mutable = x_.data();
   run_.major = true;
+  NewRunData();
   block_->Start(ctx_);
   run_.x_mutable = nullptr;
   Major();

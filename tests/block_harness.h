@@ -75,8 +75,11 @@ class BlockHarness {
  private:
   void Wire();
 
+  void NewRunData();  // as the engine does for each run
+
   std::unique_ptr<Block> block_;
   RunState run_;
+  std::unique_ptr<BlockRunData> data_;
   Context ctx_;
   std::vector<std::vector<double>> inputs_, outputs_;
   std::vector<double> x_, xdot_;

@@ -676,8 +676,8 @@ class MajorStepProbe : public Block {
   explicit MajorStepProbe(const BlockParams& p) : name_(p.block_name()) {
     DeclareInput("in", 1, /*direct_feedthrough=*/false);
   }
-  void CalcOutputs(Context& /*ctx*/) override {}
-  void CompleteMajorStep(Context& ctx) override {
+  void CalcOutputs(Context& /*ctx*/) const override {}
+  void CompleteMajorStep(Context& ctx) const override {
     Log()[name_].push_back({ctx.time(), ctx.input_scalar(0)});
   }
   static std::map<std::string, std::vector<std::pair<double, double>>>& Log() {

@@ -87,7 +87,7 @@ class ModeSink : public Block {
  public:
   explicit ModeSink(const BlockParams& /*params*/) { DeclareInput("in"); }
   void PropagateWidths(WidthContext& /*ctx*/) override {}
-  void CalcOutputs(Context& /*ctx*/) override {}
+  void CalcOutputs(Context& /*ctx*/) const override {}
 };
 
 BlockTypeInfo ModeSinkInfo() {
