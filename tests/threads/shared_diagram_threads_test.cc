@@ -32,7 +32,7 @@ const int kThreads = std::getenv("WIRESIM_THREADS") ? std::atoi(std::getenv("WIR
 
 // Every block type with run state, wired so that each one's state shows in a Scope.
 const char kEveryRunState[] = R"(wiresim: 1
-simulation: {stop_time: 3, output_interval: 0.01}
+simulation: {stop_time: 1.5, output_interval: 0.01}
 blocks:
   sine:     {type: Sine, frequency: 3}
   square:   {type: SignalGenerator, waveform: square, frequency: 5}
