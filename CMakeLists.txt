@@ -63,6 +63,7 @@ if(EXISTS "${WIRESIM_MUPARSER_PREFIX}/lib/cmake/muparser/muparserConfig.cmake")
 elseif(muparser_DIR MATCHES "^${WIRESIM_MUPARSER_PREFIX}")
   unset(muparser_DIR CACHE)  # the prefix was removed since the last configure
 endif()
+find_library(WIRESIM_LIBYAML yaml REQUIRED)  # libyaml-dev: the fast diagram parser
 find_package(muparser REQUIRED)
 find_package(CLI11 QUIET)
 # SHA-256 (engine/sha256.cc) of the files a run read (run.yaml) and of a sweep's inputs
@@ -149,6 +150,14 @@ if(WIRESIM_STATIC_DEPS)
   # The archives' headers: those of the imported targets they replace.
   target_include_directories(wiresim_engine SYSTEM PUBLIC ${NETTLE_INCLUDE_DIRS}
     $<TARGET_PROPERTY:yaml-cpp,INTERFACE_INCLUDE_DIRECTORIES>)
+endif()
+# libyaml (engine/libyaml_parser.cc): its archive in executables, as yaml-cpp's above.
+find_library(WIRESIM_LIBYAML_ARCHIVE NAMES libyaml.a)
+if(WIRESIM_STATIC_DEPS AND WIRESIM_LIBYAML_ARCHIVE)
+  target_link_libraries(wiresim_engine PRIVATE
+    "$<IF:$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>,${WIRESIM_LIBYAML_ARCHIVE},${WIRESIM_LIBYAML}>")
+else()
+  target_link_libraries(wiresim_engine PRIVATE ${WIRESIM_LIBYAML})
 endif()
 
 # The block library: an OBJECT library so that every file's static registration is linked in.

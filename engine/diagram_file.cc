@@ -108,14 +108,15 @@ DiagramFile Build(YNode root, const std::string& path) {
                          "'connections' must be a list of strings such as "
                          "\"a -> b.in1\", not " +
                              c->KindName());
-    for (const YNode& item : c->items()) {
+    file.connections.reserve(c->size());
+    c->ForEachItem([&](const YNode& item) {
       if (!item.is_scalar())
         throw DiagramError(item.loc(),
                            "a connection must be a string such as \"a -> b.in1\", "
                            "not " +
                                item.KindName());
       file.connections.push_back({item.scalar(), item.loc()});
-    }
+    });
   }
   return file;
 }

@@ -243,22 +243,24 @@ Value EvaluateValue(const YNode& node, const Workspace& ws, const std::string& w
   }
   if (node.is_sequence()) {
     if (node.size() == 0) return Value::Vector(Eigen::VectorXd(0));
-    bool all_lists = true, any_list = false;
-    for (const YNode& item : node.items()) {
-      all_lists = all_lists && item.is_sequence();
-      any_list = any_list || item.is_sequence();
+    bool all_lists = !node.is_compact(), any_list = false;  // compact: plain scalars only
+    if (!node.is_compact()) {
+      for (const YNode& item : node.items()) {
+        all_lists = all_lists && item.is_sequence();
+        any_list = any_list || item.is_sequence();
+      }
     }
     if (!any_list) {
       Eigen::VectorXd v(node.size());
-      for (size_t i = 0; i < node.size(); ++i) {
-        const YNode& item = node.items()[i];
+      size_t i = 0;
+      node.ForEachItem([&](const YNode& item) {
         if (!item.is_scalar())
           throw DiagramError(item.loc(), what +
                                              ": a list element must be a number or an "
                                              "expression, not " +
                                              item.KindName());
-        v(i) = EvaluateScalarNode(item, ws, what, rules);
-      }
+        v(i++) = EvaluateScalarNode(item, ws, what, rules);
+      });
       return Value::Vector(v);
     }
     if (!all_lists)
@@ -273,15 +275,15 @@ Value EvaluateValue(const YNode& node, const Workspace& ws, const std::string& w
         throw DiagramError(row.loc(), what + ": matrix row " + std::to_string(r + 1) + " has " +
                                           std::to_string(row.size()) + " elements, row 1 has " +
                                           std::to_string(cols));
-      for (size_t c = 0; c < cols; ++c) {
-        const YNode& item = row.items()[c];
+      size_t c = 0;
+      row.ForEachItem([&](const YNode& item) {
         if (!item.is_scalar())
           throw DiagramError(item.loc(), what +
                                              ": a matrix element must be a number or an "
                                              "expression, not " +
                                              item.KindName());
-        m(r, c) = EvaluateScalarNode(item, ws, what, rules);
-      }
+        m(r, c++) = EvaluateScalarNode(item, ws, what, rules);
+      });
     }
     return Value::Matrix(m);
   }

@@ -91,9 +91,9 @@ bool MentionsAny(const YNode& node, const std::set<std::string>& names) {
     }
     return false;
   }
-  for (const YNode& item : node.items())
-    if (MentionsAny(item, names)) return true;
-  return false;
+  bool mentions = false;
+  node.ForEachItem([&](const YNode& item) { mentions = mentions || MentionsAny(item, names); });
+  return mentions;
 }
 
 // A parameter's default, parsed once per process: yaml-cpp's parser costs more than the rest
@@ -316,12 +316,15 @@ class Flattener {
                              " (`wiresim blocks` lists them)");
     }
     // The parameters as written, then the command line's on top.
-    YNode params = YNode::Mapping(entry.node->loc());
-    for (size_t i = 0; i < entry.node->size(); ++i) {
-      const YNode& key = entry.node->keys()[i];
+    const YNode& written = *entry.node;
+    YNode params = YNode::Make(YNode::Kind::kMapping, written.interned_file(), written.line(),
+                               written.column());
+    for (size_t i = 0; i < written.size(); ++i) {
+      const YNode& key = written.keys()[i];
       if (key.scalar() == "type") continue;
-      CheckParamName(*info, full_name, key.scalar(), key.loc());
-      params.Insert(key, entry.node->items()[i]);
+      if (info->FindParam(key.scalar()) == nullptr)  // (a node's loc() copies its file name)
+        CheckParamName(*info, full_name, key.scalar(), key.loc());
+      params.Insert(key, written.items()[i]);
     }
     std::vector<BlockOverride> deeper;
     for (const BlockOverride& o : sets) {
@@ -554,13 +557,13 @@ class Flattener {
     std::vector<std::string> names;
     if (node.is_sequence()) {
       std::set<std::string> seen;
-      for (const YNode& item : node.items()) {
+      node.ForEachItem([&](const YNode& item) {
         if (!item.is_scalar() || !IsValidName(item.scalar()))
           throw DiagramError(item.loc(), what + ": expected a port name, not " + item.KindName());
         if (!seen.insert(item.scalar()).second)
           throw DiagramError(item.loc(), what + ": duplicate name '" + item.scalar() + "'");
         names.push_back(item.scalar());
-      }
+      });
       return names;
     }
     Value v = EvaluateValue(node, ws, what);

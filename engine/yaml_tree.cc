@@ -7,17 +7,69 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <map>
-#include <sstream>
-#include <unordered_map>
+#include <mutex>
+#include <unordered_set>
 
-#include <yaml-cpp/depthguard.h>
-#include <yaml-cpp/eventhandler.h>
-#include <yaml-cpp/exceptions.h>
-#include <yaml-cpp/mark.h>
-#include <yaml-cpp/parser.h>
+#include "engine/yaml_parsers.h"
 
 namespace wiresim {
+
+YNode::YNode() = default;
+YNode::~YNode() = default;
+YNode::YNode(const YNode&) = default;
+YNode::YNode(YNode&&) noexcept = default;
+YNode& YNode::operator=(const YNode&) = default;
+YNode& YNode::operator=(YNode&&) noexcept = default;
+
+const std::string* YNode::InternFileName(const std::string& file) {
+  if (file.empty()) return nullptr;
+  // Never freed: a process reads a bounded number of files, and every node of every tree may
+  // point here, including trees shared between threads (DiagramFileCache).
+  static std::mutex mutex;
+  static std::unordered_set<std::string>* names = new std::unordered_set<std::string>();
+  std::lock_guard<std::mutex> lock(mutex);
+  return &*names->insert(file).first;
+}
+
+const std::vector<YNode>& YNode::items() const {
+  return compact_ != nullptr ? compact_->Expanded(file_) : items_;
+}
+
+size_t YNode::size() const { return compact_ != nullptr ? compact_->size() : items_.size(); }
+
+YNode YNode::item(size_t i) const {
+  if (compact_ == nullptr) return items_[i];
+  YNode n = Make(Kind::kScalar, file_, compact_->line(i), compact_->column(i));
+  n.scalar_ = std::string(compact_->text(i));
+  return n;
+}
+
+void YNode::Append(YNode item) {
+  if (compact_ != nullptr) {  // --set appending to a list read compactly
+    items_ = compact_->Expanded(file_);
+    compact_.reset();
+  }
+  items_.push_back(std::move(item));
+}
+
+void YNode::SetCompact(std::shared_ptr<const ScalarList> list) { compact_ = std::move(list); }
+
+void ScalarList::Add(std::string_view text, int line, int column) {
+  texts_ += text;
+  ends_.push_back(static_cast<uint32_t>(texts_.size()));
+  positions_.push_back({line, column});
+}
+
+const std::vector<YNode>& ScalarList::Expanded(const std::string* file) const {
+  std::call_once(expand_once_, [&] {
+    expanded_.reserve(size());
+    for (size_t i = 0; i < size(); ++i) {
+      expanded_.push_back(YNode::Make(YNode::Kind::kScalar, file, line(i), column(i)));
+      expanded_.back().set_scalar(std::string(text(i)), false);
+    }
+  });
+  return expanded_;
+}
 
 const YNode* YNode::Find(const std::string& key) const {
   for (size_t i = 0; i < keys_.size(); ++i)
@@ -48,30 +100,29 @@ std::string YNode::KindName() const {
   return "?";
 }
 
-YNode YNode::Scalar(std::string value, bool quoted, SourceLoc loc) {
+YNode YNode::Make(Kind kind, const std::string* file, int line, int column) {
   YNode n;
-  n.kind_ = Kind::kScalar;
+  n.kind_ = kind;
+  n.file_ = file;
+  n.line_ = line;
+  n.column_ = column;
+  return n;
+}
+
+YNode YNode::Scalar(std::string value, bool quoted, const SourceLoc& loc) {
+  YNode n = Make(Kind::kScalar, InternFileName(loc.file), loc.line, loc.column);
   n.scalar_ = std::move(value);
   n.quoted_ = quoted;
-  n.loc_ = std::move(loc);
   return n;
 }
-YNode YNode::Null(SourceLoc loc) {
-  YNode n;
-  n.loc_ = std::move(loc);
-  return n;
+YNode YNode::Null(const SourceLoc& loc) {
+  return Make(Kind::kNull, InternFileName(loc.file), loc.line, loc.column);
 }
-YNode YNode::Sequence(SourceLoc loc) {
-  YNode n;
-  n.kind_ = Kind::kSequence;
-  n.loc_ = std::move(loc);
-  return n;
+YNode YNode::Sequence(const SourceLoc& loc) {
+  return Make(Kind::kSequence, InternFileName(loc.file), loc.line, loc.column);
 }
-YNode YNode::Mapping(SourceLoc loc) {
-  YNode n;
-  n.kind_ = Kind::kMapping;
-  n.loc_ = std::move(loc);
-  return n;
+YNode YNode::Mapping(const SourceLoc& loc) {
+  return Make(Kind::kMapping, InternFileName(loc.file), loc.line, loc.column);
 }
 
 void YNode::Set(const YNode& key, YNode value) {
@@ -83,137 +134,6 @@ void YNode::Set(const YNode& key, YNode value) {
   }
   Insert(key, std::move(value));
 }
-
-namespace {
-
-// Aliases copy the anchored tree: a file of a few lines can expand to billions of nodes (an
-// "alias bomb"), or, through a chain of anchors each holding an alias to the last, nest far
-// deeper than yaml-cpp's depth guard allows for what is written out. Both are bounded.
-constexpr size_t kMaxAliasNodes = 1000000;
-constexpr int kMaxHeight = 1000;
-
-// Builds a YNode tree from yaml-cpp's events with an explicit stack, so that deep nesting costs
-// heap, not C++ stack.
-class TreeBuilder : public YAML::EventHandler {
- public:
-  explicit TreeBuilder(std::string file) : file_(std::move(file)) {}
-
-  YNode TakeRoot() { return root_ ? std::move(*root_) : YNode::Null({file_, 1, 1}); }
-
-  void OnDocumentStart(const YAML::Mark&) override {}
-  void OnDocumentEnd() override {}
-  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
-    Add(YNode::Null(Loc(mark)), anchor);
-  }
-  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
-    auto it = anchors_.find(anchor);
-    if (it == anchors_.end()) throw DiagramError(Loc(mark), "unknown alias");
-    const Anchored& a = it->second;
-    alias_nodes_ += a.count;
-    if (alias_nodes_ > kMaxAliasNodes)
-      throw DiagramError(Loc(mark), "YAML aliases expand to more than " +
-                                        std::to_string(kMaxAliasNodes) + " nodes");
-    if (static_cast<int>(stack_.size()) + a.height > kMaxHeight)
-      throw DiagramError(Loc(mark), "YAML nested too deeply through aliases (more than " +
-                                        std::to_string(kMaxHeight) + " levels)");
-    Add(a.node, 0, a.count, a.height);
-  }
-  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
-                const std::string& value) override {
-    // yaml-cpp tags non-plain scalars (quoted, literal, folded) with "!".
-    bool quoted = tag == "!";
-    bool plain_null = !quoted && (value == "~" || value == "null" || value == "Null" ||
-                                  value == "NULL" || value.empty());
-    if (plain_null && !InKeyPosition()) {
-      Add(YNode::Null(Loc(mark)), anchor);
-      return;
-    }
-    Add(YNode::Scalar(value, quoted, Loc(mark)), anchor);
-  }
-  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
-                       YAML::EmitterStyle::value) override {
-    stack_.push_back({YNode::Sequence(Loc(mark)), anchor, std::nullopt});
-  }
-  void OnSequenceEnd() override { Close(); }
-  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
-                  YAML::EmitterStyle::value) override {
-    stack_.push_back({YNode::Mapping(Loc(mark)), anchor, std::nullopt});
-  }
-  void OnMapEnd() override { Close(); }
-
- private:
-  struct Open {
-    YNode node;
-    YAML::anchor_t anchor;
-    std::optional<YNode> pending_key;  // mappings: a key waiting for its value
-    // Mappings: the line of each key so far. YNode::FindKey is a linear scan, which made the
-    // duplicate check quadratic (minutes for a file of 100,000 blocks).
-    std::unordered_map<std::string, int> key_lines = {};
-    size_t count = 1;  // nodes in this subtree so far
-    int height = 1;    // levels in this subtree so far
-  };
-  struct Anchored {
-    YNode node;
-    size_t count;
-    int height;
-  };
-
-  SourceLoc Loc(const YAML::Mark& m) const { return {file_, m.line + 1, m.column + 1}; }
-
-  bool InKeyPosition() const {
-    return !stack_.empty() && stack_.back().node.is_mapping() && !stack_.back().pending_key;
-  }
-
-  void Close() {
-    Open top = std::move(stack_.back());
-    stack_.pop_back();
-    Add(std::move(top.node), top.anchor, top.count, top.height);
-  }
-
-  // `count` and `height` describe `node`'s subtree (1 and 1 for a scalar).
-  void Add(YNode node, YAML::anchor_t anchor, size_t count = 1, int height = 1) {
-    if (anchor != 0) anchors_[anchor] = {node, count, height};
-    if (stack_.empty()) {
-      root_ = std::move(node);
-      return;
-    }
-    Open& top = stack_.back();
-    top.count += count;
-    top.height = std::max(top.height, height + 1);
-    if (top.node.is_sequence()) {
-      top.node.Append(std::move(node));
-      return;
-    }
-    if (!top.pending_key) {
-      if (!node.is_scalar())
-        throw DiagramError(node.loc(),
-                           "a mapping key must be a plain name, not " + node.KindName());
-      // YAML 1.1's merge key: yaml-cpp passes it on as a key named "<<", which then read as a
-      // parameter or "has no 'type'". wiresim does not merge mappings.
-      if (node.scalar() == "<<" && !node.quoted())
-        throw DiagramError(node.loc(),
-                           "merge keys ('<<') are not supported: write the keys out in full");
-      auto [first, is_new] = top.key_lines.emplace(node.scalar(), node.loc().line);
-      if (!is_new) {
-        throw DiagramError(node.loc(), "duplicate key '" + Excerpt(node.scalar()) +
-                                           "' (first defined at line " +
-                                           std::to_string(first->second) + ")");
-      }
-      top.pending_key = std::move(node);
-      return;
-    }
-    top.node.Insert(std::move(*top.pending_key), std::move(node));
-    top.pending_key.reset();
-  }
-
-  std::string file_;
-  std::vector<Open> stack_;
-  std::optional<YNode> root_;
-  std::map<YAML::anchor_t, Anchored> anchors_;
-  size_t alias_nodes_ = 0;  // nodes copied by aliases so far
-};
-
-}  // namespace
 
 std::string ReadDiagramText(const std::string& path, const SourceLoc& referenced_from) {
   std::string quoted = Excerpt(path, 200);
@@ -256,80 +176,9 @@ std::string ReadDiagramText(const std::string& path, const SourceLoc& referenced
   return text;
 }
 
-namespace {
-
-// The line and column (1-based) of byte `pos` of `text`.
-SourceLoc LocOfByte(const std::string& text, size_t pos, const std::string& file_name) {
-  int line = 1;
-  size_t line_start = 0;
-  for (size_t i = 0; i < pos && i < text.size(); ++i) {
-    if (text[i] == '\n') {
-      ++line;
-      line_start = i + 1;
-    }
-  }
-  return {file_name, line, static_cast<int>(pos - line_start) + 1};
-}
-
-// A NUL byte is never YAML; yaml-cpp would print the text around it raw.
-void RejectNulBytes(const std::string& text, const std::string& file_name) {
-  size_t nul = text.find('\0');
-  if (nul != std::string::npos)
-    throw DiagramError(LocOfByte(text, nul, file_name),
-                       "the file holds a NUL byte: not a text file (a binary file, or UTF-16?)");
-}
-
-// The first line at or before `last_line` whose indentation holds a tab, or 0. yaml-cpp reports
-// a tab in the indentation as "illegal map value" or worse, lines later.
-int LineWithTabIndentation(const std::string& text, int last_line) {
-  int line = 1;
-  size_t start = 0;
-  while (start <= text.size() && line <= last_line) {
-    size_t i = start;
-    while (i < text.size() && (text[i] == ' ' || text[i] == '\t')) {
-      if (text[i] == '\t') return line;
-      ++i;
-    }
-    size_t end = text.find('\n', start);
-    if (end == std::string::npos) break;
-    start = end + 1;
-    ++line;
-  }
-  return 0;
-}
-
-// yaml-cpp's messages, in wiresim's words where it has a better one.
-DiagramError YamlError(const YAML::Exception& e, const std::string& text,
-                       const std::string& file_name) {
-  SourceLoc loc{file_name, e.mark.is_null() ? 1 : e.mark.line + 1,
-                e.mark.is_null() ? 1 : e.mark.column + 1};
-  if (int tab_line = LineWithTabIndentation(text, loc.line); tab_line > 0)
-    return DiagramError({file_name, tab_line, 1},
-                        "a tab in the indentation: YAML indents with spaces only");
-  return DiagramError(loc, "malformed YAML: " + e.msg);
-}
-
-}  // namespace
-
 YNode ParseYaml(const std::string& text, const std::string& file_name) {
-  RejectNulBytes(text, file_name);
-  std::istringstream in(text);
-  TreeBuilder builder(file_name);
-  try {
-    YAML::Parser parser(in);
-    if (!parser.HandleNextDocument(builder)) return YNode::Null({file_name, 1, 1});
-    YNode root = builder.TakeRoot();
-    TreeBuilder extra(file_name);
-    if (parser.HandleNextDocument(extra))
-      throw DiagramError({file_name, 1, 1}, "a diagram file holds one YAML document, not several");
-    return root;
-  } catch (const YAML::DeepRecursion& e) {
-    throw DiagramError(
-        {file_name, e.mark.line + 1, e.mark.column + 1},
-        "YAML nested too deeply (more than " + std::to_string(e.depth()) + " levels)");
-  } catch (const YAML::Exception& e) {
-    throw YamlError(e, text, file_name);
-  }
+  if (std::optional<YNode> tree = ParseYamlFast(text, file_name)) return std::move(*tree);
+  return ParseYamlWithYamlCpp(text, file_name);
 }
 
 YNode ParseYamlFile(const std::string& path, const SourceLoc& referenced_from) {

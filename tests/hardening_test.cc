@@ -428,18 +428,18 @@ TEST(Hostile, LongNumericListCostGrowsLinearly) {
   const double bytes_per_number = (large.peak_kb - small.peak_kb) * 1024.0 / (3.0 * n);
   std::cout << "numeric list: " << bytes_per_number << " bytes per number (" << small.peak_kb
             << " KB at " << n << ", " << large.peak_kb << " KB at " << 4 * n << ")\n";
-  // About 350 bytes per number today (the YAML tree's node per number dominates); the bound
-  // catches a copy too many. docs/reliability.md has the numbers.
+  // The bound catches a copy too many; CompactNumericListTakesUnder64BytesPerNumber holds the
+  // compact list to its size. docs/reliability.md has the numbers.
   if (!kSanitized) {
     EXPECT_LT(bytes_per_number, 1000) << large.peak_kb << " KB";
   }
 }
 
-// Issue 9, item 9: a 12 MB numeric table does not compile in 1.5 GB, because the YAML tree
-// holds a node per number (352 bytes each today). The compact numeric list of the YAML tree
-// (engine/yaml_tree.*, perf2's work) should bring that under 64 bytes: remove DISABLED_ when it
-// does. (Not under ASan, whose shadow memory inflates every allocation.)
-TEST(Hostile, DISABLED_CompactNumericListTakesUnder64BytesPerNumber) {
+// Issue 9, item 9: a 12 MB numeric table did not compile in 1.5 GB, because the YAML tree held
+// a node per number (352 bytes each). A list of plain scalars is now stored as its texts and
+// positions (engine/yaml_tree.h, ScalarList). (Not under ASan, whose shadow memory inflates every
+// allocation.)
+TEST(Hostile, CompactNumericListTakesUnder64BytesPerNumber) {
   if (kSanitized) GTEST_SKIP() << "peak memory is not comparable under AddressSanitizer";
   const int n = 50000;
   ChildUsage small = RunTextMeasured(LongNumericList(n));
@@ -447,6 +447,7 @@ TEST(Hostile, DISABLED_CompactNumericListTakesUnder64BytesPerNumber) {
   ASSERT_EQ(small.exit_status, 0) << small.err;
   ASSERT_EQ(large.exit_status, 0) << large.err;
   const double bytes_per_number = (large.peak_kb - small.peak_kb) * 1024.0 / (3.0 * n);
+  std::cout << "compact numeric list: " << bytes_per_number << " bytes per number\n";
   EXPECT_LT(bytes_per_number, 64) << small.peak_kb << " KB and " << large.peak_kb << " KB";
 }
 

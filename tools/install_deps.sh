@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages wiresim needs, if any is missing. Run as root (or with sudo).
 set -euo pipefail
-packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libmuparser-dev
+packages=(build-essential cmake libeigen3-dev libsundials-dev libyaml-cpp-dev libyaml-dev libmuparser-dev
           libcli11-dev libgtest-dev libbenchmark-dev gnuplot-nox
           nlohmann-json3-dev python3-jsonschema python3-yaml python3-pil nettle-dev graphviz
           pybind11-dev python3-dev python3-numpy)
