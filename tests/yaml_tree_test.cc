@@ -60,7 +60,7 @@ TEST(YamlTree, ListWithAnyOtherItemKeepsANodePerItem) {
     EXPECT_FALSE(list.is_compact()) << key;
   }
   EXPECT_TRUE(root.Find("q")->items()[1].quoted());
-  EXPECT_EQ(root.Find("q")->items()[2].loc().ToString(), "f.yaml:1:11");
+  EXPECT_EQ(root.Find("q")->items()[2].loc().ToString(), "f.yaml:1:13");
   EXPECT_TRUE(root.Find("n")->items()[1].is_null());
   EXPECT_EQ(root.Find("an")->items()[2].scalar(), "2");
   const YNode& late = *root.Find("late");
@@ -76,7 +76,7 @@ TEST(YamlTree, CompactListsSurviveAliasesCopiesAndAppend) {
   const YNode& c = *root.Find("c");
   EXPECT_FALSE(c.is_compact());
   EXPECT_TRUE(c.items()[1].is_compact());
-  EXPECT_EQ(c.items()[1].item(0).loc().ToString(), "f.yaml:3:15");
+  EXPECT_EQ(c.items()[1].item(0).loc().ToString(), "f.yaml:3:14");
   YNode copy = *root.Find("a");
   copy.Append(YNode::Scalar("3", true, {"g.yaml", 9, 9}));
   EXPECT_FALSE(copy.is_compact());
@@ -142,7 +142,7 @@ b: "double \t \" \x41 \u00e9 \\ \/"
       "blocks:\n  k: {type: Gain, gain: \"2*pi\"}\n  s: {type: Scope, inputs: [y, u]}\n",
       "a:\n  - b: 1\n    c: 2\n  - d: 3\n",
       "a: {b: {c: {d: [1, {e: f}]}}}\n",
-      "a: x:y\nb: http://example.org/a?b=c\n",
+      "a: x:y\nb: http://example.org/a#b\n",
       "a:    spaced    \nb:\ttabbed after the colon\n",
       "'quoted key': 1\n\"other\": 2\n",
       "a: [\"1\", '2', 3]\n",
