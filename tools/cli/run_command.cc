@@ -146,6 +146,11 @@ int Run(const RunArgs& args) {
       last_time = t;
       if (bar) bar->Update(t);
     };
+    // Before the Simulator opens the partial CSVs: a signal that finds them must find the
+    // handlers too (a SIGHUP sent once the header was on disk killed the run by its default
+    // action, without the message of a second signal, on a loaded machine). A signal from
+    // here on stops the run at its first step, interrupted.
+    HandleStopSignals();
     sim = std::make_unique<Simulator>(*cd, run);
   } catch (const DiagramError& e) {
     return ReportDiagramError(e);
@@ -155,7 +160,6 @@ int Run(const RunArgs& args) {
     return 2;
   }
 
-  HandleStopSignals();
   auto wall_start = std::chrono::steady_clock::now();
   int status = 0;
   SimulationStats stats;
