@@ -25,18 +25,7 @@ extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  std::string text(reinterpret_cast<const char*>(data), size);
-  wiresim::CompileOptions options;
-  options.sets = wiresim::fuzz::SetLines(text);
-  wiresim::fuzz::WriteInput(g_path, text);
-  try {
-    auto cd = wiresim::CompileDiagramFile(g_path, options);
-    // What `check` and `graph` print, so that a compiled diagram is looked at whole.
-    wiresim::fuzz::InspectLikeTheCli(*cd, g_path);
-  } catch (const wiresim::DiagramError& e) {
-    // Expected for a bad diagram; formatting the message must work too.
-    std::string message = e.what();
-    (void)message;
-  }
+  wiresim::fuzz::CompileAndInspect(g_path, std::string(reinterpret_cast<const char*>(data), size),
+                                   [](wiresim::CompiledDiagram&) {});
   return 0;
 }

@@ -14,6 +14,8 @@
 #include <vector>
 
 #include "engine/compiled_diagram.h"
+#include "engine/compiler.h"
+#include "engine/diagnostics.h"
 #include "tools/cli/inspect_text.h"
 
 namespace wiresim::fuzz {
@@ -66,6 +68,25 @@ inline void InspectLikeTheCli(const CompiledDiagram& cd, const std::string& path
   const std::string report = cli::CheckReport(cd, path);
   const std::string dot = cli::DiagramDot(cd);
   if (report.empty() || dot.empty()) std::abort();  // both always print a header
+}
+
+// One fuzz input, as both targets take it: written to `path`, compiled with its "#set" lines as
+// --set arguments, shown as `check` and `graph` show it, then handed to `then` (the run phase,
+// or nothing). A DiagramError is the expected answer to a bad diagram, and formatting its
+// message must work too; any other exception escapes to libFuzzer, which reports it.
+template <typename Then>
+void CompileAndInspect(const std::string& path, const std::string& text, Then then) {
+  CompileOptions options;
+  options.sets = SetLines(text);
+  WriteInput(path, text);
+  try {
+    auto cd = CompileDiagramFile(path, options);
+    InspectLikeTheCli(*cd, path);
+    then(*cd);
+  } catch (const DiagramError& e) {
+    std::string message = e.what();
+    (void)message;
+  }
 }
 
 }  // namespace wiresim::fuzz
