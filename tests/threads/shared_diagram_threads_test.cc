@@ -24,6 +24,7 @@
 
 #include "engine/compiler.h"
 #include "engine/simulator.h"
+#include "tests/threads/csv_files.h"
 
 namespace wiresim {
 namespace {
@@ -114,21 +115,7 @@ connections:
   - ramp -> scope.in26
 )";
 
-std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// name -> contents of every CSV in `dir`.
-std::map<std::string, std::string> Csvs(const std::filesystem::path& dir) {
-  std::map<std::string, std::string> files;
-  for (const auto& entry : std::filesystem::directory_iterator(dir))
-    if (entry.path().extension() == ".csv")
-      files[entry.path().filename().string()] = ReadFile(entry.path());
-  return files;
-}
+using thread_testing::Csvs;
 
 struct RunResult {
   std::string error;
