@@ -9,6 +9,7 @@
 
 #include "engine/compiler.h"
 #include "engine/jacobian_structure.h"
+#include "tests/lag_chain.h"
 #include "tests/test_util.h"
 
 namespace wiresim {
@@ -36,15 +37,7 @@ std::string Chain(int n, const std::string& linear_solver) {
   return s.str();
 }
 
-// x_k(t) = 1 - e^-t sum_{j<k} t^j / j!, the regularised lower incomplete gamma function.
-double Stage(int k, double t) {
-  double term = 1, sum = 0;
-  for (int j = 0; j < k; ++j) {
-    sum += term;
-    term *= t / (j + 1);
-  }
-  return 1 - std::exp(-t) * sum;
-}
+double Stage(int k, double t) { return testing::LagChainStage(k, t); }
 
 TEST(JacobianStructure, ChainIsLowerBidiagonal) {
   const std::string dir = testing::TempDir();
@@ -82,7 +75,8 @@ TEST(JacobianStructure, BandSolverMatchesDenseAndClosedForm) {
 
 TEST(JacobianStructure, BadLinearSolverIsALocatedError) {
   const std::string e = testing::CompileError(Chain(2, "sparse-ish"));
-  EXPECT_NE(e.find("linear_solver must be 'auto', 'dense', 'band' or 'sparse'"), std::string::npos) << e;
+  EXPECT_NE(e.find("linear_solver must be 'auto', 'dense', 'band' or 'sparse'"), std::string::npos)
+      << e;
   EXPECT_NE(e.find("test.yaml:2:"), std::string::npos) << e;
 }
 

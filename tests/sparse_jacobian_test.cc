@@ -17,6 +17,7 @@
 #include "engine/colored_jacobian.h"
 #include "engine/compiler.h"
 #include "engine/jacobian_structure.h"
+#include "tests/lag_chain.h"
 #include "tests/test_util.h"
 #include "tools/analysis/linearize.h"
 
@@ -273,15 +274,7 @@ TEST(SparseJacobian, ColoredDifferencesMatchDenseDifferencesAndTheAnalyticJacobi
   }
 }
 
-// x_k(t) = 1 - e^-t sum_{j<k} t^j / j!: the step response of k lags in series.
-double Stage(int k, double t) {
-  double term = 1, sum = 0;
-  for (int j = 0; j < k; ++j) {
-    sum += term;
-    term *= t / (j + 1);
-  }
-  return 1 - std::exp(-t) * sum;
-}
+double Stage(int k, double t) { return testing::LagChainStage(k, t); }
 
 TEST(SparseJacobian, SparseChainMatchesClosedFormAndDense) {
   if (!HaveSparseSolver()) GTEST_SKIP() << "no KLU in this build";
