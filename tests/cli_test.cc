@@ -95,16 +95,7 @@ TEST(CliRun, BadCommandLineExits2) {
 
 TEST(CliRun, SolverFailureExits1AndNamesTheTime) {
   std::string dir = testing::TempDir();
-  std::string path = WriteDiagram(dir, "blow.yaml", R"(wiresim: 1
-simulation: {stop_time: 2}
-blocks:
-  x: {type: Integrator, initial: 1}
-  sq: {type: Fcn, expr: u^2}
-  scope: {type: Scope, inputs: [x]}
-connections:
-  - x -> sq, scope.x
-  - sq -> x
-)");
+  std::string path = WriteDiagram(dir, "blow.yaml", testing::BlowUpDiagram("{stop_time: 2}"));
   auto r = RunCli("run '" + path + "' -o '" + dir + "/out'");
   EXPECT_EQ(r.exit_status, 1);
   EXPECT_NE(r.err.find("simulation failed at t = 0.99"), std::string::npos) << r.err;

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "engine/compiler.h"
+#include "tests/spawn_wiresim.h"
 #include "tests/test_util.h"
 
 namespace wiresim {
@@ -25,6 +26,7 @@ using testing::ReadAll;
 
 using testing::CompileError;
 using testing::RunCli;
+using testing::SpawnWiresim;
 using testing::TempDir;
 using testing::Write;
 
@@ -65,22 +67,9 @@ testing::CliResult Shell(const std::string& script) {
   return r;
 }
 
-// x' = x^2, x(0) = 1: x = 1/(1 - t) blows up at t = 1.
-constexpr const char* kBlowUp = R"(wiresim: 1
-simulation: {stop_time: 2, output_interval: 0.01, solver: SOLVER}
-blocks:
-  x: {type: Integrator, initial: 1}
-  sq: {type: Fcn, expr: u^2}
-  scope: {type: Scope, inputs: [x]}
-connections:
-  - x -> sq, scope.x
-  - sq -> x
-)";
-
+// The blow-up diagram (x = 1/(1 - t)) under `solver`.
 std::string WithSolver(const std::string& solver) {
-  std::string text = kBlowUp;
-  text.replace(text.find("SOLVER"), 6, solver);
-  return text;
+  return testing::BlowUpDiagram("{stop_time: 2, output_interval: 0.01, solver: " + solver + "}");
 }
 
 // A long run: stop_time 1e6 with an output point every 1e-3 would take hours.
@@ -130,25 +119,6 @@ struct Spawned {
   std::string err;
   double cpu_after_signal = 0;  // CPU seconds the child used between the signal and its exit
 };
-
-// Starts `wiresim args...` in a child process, its stderr into `err_path`, stdin and stdout on
-// /dev/null; returns its pid.
-pid_t SpawnWiresim(const std::vector<std::string>& args, const std::string& err_path) {
-  pid_t pid = fork();
-  if (pid == 0) {
-    int fd = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 2);
-    int null = ::open("/dev/null", O_RDWR);
-    ::dup2(null, 0);
-    ::dup2(null, 1);
-    std::vector<char*> argv{const_cast<char*>(WIRESIM_BINARY)};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(WIRESIM_BINARY, argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
 
 // User plus system CPU seconds of a rusage.
 double CpuSecondsOf(const struct rusage& ru) {

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "tests/spawn_wiresim.h"
 #include "tests/test_util.h"
 
 namespace wiresim {
@@ -73,19 +74,7 @@ struct Child {
 Child Start(const std::vector<std::string>& args) {
   Child c;
   c.err_path = TempDir() + "/stderr";
-  c.pid = fork();
-  if (c.pid == 0) {
-    int fd = ::open(c.err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 2);
-    int null = ::open("/dev/null", O_RDWR);
-    ::dup2(null, 0);
-    ::dup2(null, 1);
-    std::vector<char*> argv{const_cast<char*>(WIRESIM_BINARY)};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(WIRESIM_BINARY, argv.data());
-    ::_exit(127);
-  }
+  c.pid = testing::SpawnWiresim(args, c.err_path);
   return c;
 }
 
@@ -360,16 +349,7 @@ TEST(RunRecordOfFailures, AnInterruptedRunWritesItsRecordWithItsStatistics) {
 TEST(RunRecordOfFailures, AFailedRunRecordsTheStatisticsUpToTheFailure) {
   // x' = x^2, x(0) = 1 blows up at t = 1.
   std::string dir = TempDir();
-  std::string path = Write(dir, "blowup.yaml", R"(wiresim: 1
-simulation: {stop_time: 2}
-blocks:
-  x: {type: Integrator, initial: 1}
-  sq: {type: Fcn, expr: u^2}
-  scope: {type: Scope, inputs: [x]}
-connections:
-  - x -> sq, scope.x
-  - sq -> x
-)");
+  std::string path = Write(dir, "blowup.yaml", testing::BlowUpDiagram("{stop_time: 2}"));
   auto r = RunCli("run -q '" + path + "' -o '" + dir + "/out'");
   ASSERT_EQ(r.exit_status, 1) << r.err;
   std::string record = ReadAll(dir + "/out/run.yaml");

@@ -258,16 +258,7 @@ connections:
 
 TEST(SolverFailure, FiniteTimeBlowUpExits1AndKeepsRows) {
   // x' = x^2, x(0) = 1: x = 1/(1 - t) blows up at t = 1.
-  auto r = RunYaml(R"(wiresim: 1
-simulation: {stop_time: 2, output_interval: 0.01}
-blocks:
-  x: {type: Integrator, initial: 1}
-  sq: {type: Fcn, expr: u^2}
-  scope: {type: Scope, inputs: [x]}
-connections:
-  - x -> sq, scope.x
-  - sq -> x
-)");
+  auto r = RunYaml(testing::BlowUpDiagram("{stop_time: 2, output_interval: 0.01}"));
   EXPECT_EQ(r.exit_status, 1);
   EXPECT_NE(r.error.find("blow-up"), std::string::npos) << r.error;
   EXPECT_NEAR(r.final_time, 1.0, 1e-2);

@@ -100,6 +100,13 @@ std::string LagDiagram(double stop_time) {
   return text.str();
 }
 
+std::string BlowUpDiagram(const std::string& simulation) {
+  return "wiresim: 1\nsimulation: " + simulation +
+         "\nblocks:\n  x: {type: Integrator, initial: 1}\n  sq: {type: Fcn, expr: u^2}\n"
+         "  scope: {type: Scope, inputs: [x]}\nconnections:\n  - x -> sq, scope.x\n"
+         "  - sq -> x\n";
+}
+
 ScopeData ReadCsv(const std::string& path) {
   ScopeData data;
   std::ifstream in(path);

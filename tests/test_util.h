@@ -83,5 +83,8 @@ std::string Write(const std::string& dir, const std::string& name, const std::st
 // y' = (k u - y) / tau after a unit step at 0 (y = k (1 - exp(-t / tau))), with workspace
 // parameters k = 1 and tau = 1 and one Scope `scope` with input y: the sweep tests' diagram.
 std::string LagDiagram(double stop_time);
+// x' = x^2, x(0) = 1, whose solution x = 1/(1 - t) blows up at t = 1: one Scope `scope` with
+// input x. `simulation` is the text of the simulation mapping, e.g. "{stop_time: 2}".
+std::string BlowUpDiagram(const std::string& simulation);
 
 }  // namespace wiresim::testing
