@@ -1,5 +1,6 @@
 #include "engine/rebind.h"
 
+#include <algorithm>
 #include <set>
 
 namespace wiresim {
@@ -138,6 +139,12 @@ bool RebindableDiagram::TryRebind(const std::vector<ValueOverride>& overrides) {
   }
   cd_->flat.settings = part.settings;
   cd_->flat.parameters = std::move(part.parameters);
+  // A re-instantiated block may read another data file (FromFile's `file` swept): the diagram
+  // lists every file its blocks were made from, so a sweep's inputs.sha256 can hold it.
+  for (std::string& f : part.files_read)
+    if (std::find(cd_->flat.files_read.begin(), cd_->flat.files_read.end(), f) ==
+        cd_->flat.files_read.end())
+      cd_->flat.files_read.push_back(std::move(f));
   current_ = overrides;
   return true;
 }

@@ -72,8 +72,15 @@ ScopeCapture::ScopeCapture(const CompiledDiagram& cd, ScopeData* out) : out_(out
     if (!block.records_inputs()) continue;
     const int scope =
         out_->AddScope(cd.flat.blocks[b].name, Recorder::ColumnNames(cd, static_cast<int>(b)));
-    sources_.push_back({static_cast<int>(b), block.record_decimation(), scope, -kInfinity});
+    size_t width = 0;
+    for (const InputPort& in : block.inputs()) width += static_cast<size_t>(in.width);
+    sources_.push_back({static_cast<int>(b), block.record_decimation(), scope,
+                        static_cast<int>(block.inputs().size()), width, -kInfinity});
   }
+}
+
+void ScopeCapture::Rewind() {
+  for (Source& s : sources_) s.last_time = -kInfinity;
 }
 
 void ScopeCapture::Record(const Evaluator& ev, double t, long grid_index, bool force) {
@@ -81,11 +88,20 @@ void ScopeCapture::Record(const Evaluator& ev, double t, long grid_index, bool f
     if (!force && grid_index % s.decimation != 0) continue;
     if (t <= s.last_time) continue;  // never two rows at one instant, as in the CSV
     s.last_time = t;
-    row_.clear();
-    const Block& b = *ev.diagram().flat.blocks[s.block].block;
-    for (size_t i = 0; i < b.inputs().size(); ++i)
-      for (double v : ev.input(s.block, static_cast<int>(i))) row_.push_back(v);
-    out_->AppendRow(s.scope, t, row_);
+    // Straight into the scope's rows (a sweep worker keeps their capacity from run to run).
+    std::vector<double>& v = out_->mutable_scopes()[static_cast<size_t>(s.scope)].values;
+    const size_t at = v.size();
+    v.resize(at + 1 + s.width);
+    double* p = v.data() + at;
+    const double* const end = v.data() + v.size();
+    *p++ = t;
+    for (int i = 0; i < s.ports; ++i) {
+      const std::span<const double> in = ev.input(s.block, i);
+      if (in.size() > static_cast<size_t>(end - p))
+        throw std::logic_error("ScopeCapture: an input wider than its compiled width");
+      for (double x : in) *p++ = x;
+    }
+    if (p != end) throw std::logic_error("ScopeCapture: an input narrower than its compiled width");
   }
 }
 

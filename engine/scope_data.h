@@ -30,6 +30,7 @@ class ScopeData {
   void Clear() { scopes_.clear(); }
 
   const std::vector<Scope>& scopes() const { return scopes_; }
+  std::vector<Scope>& mutable_scopes() { return scopes_; }
   const Scope* Find(const std::string& name) const;
 
   // Writes DIR/<scope>.csv for every scope, in the recorder's format. Throws
@@ -47,17 +48,21 @@ class ScopeCapture : public RecordSink {
  public:
   ScopeCapture(const CompiledDiagram& cd, ScopeData* out);
   void Record(const Evaluator& ev, double t, long grid_index, bool force) override;
+  // For another run of a diagram with the same Scopes (a sweep worker re-using its buffers,
+  // the ScopeData's rows cleared): forgets the last recorded instants.
+  void Rewind();
 
  private:
   struct Source {
     int block;
     int decimation;
-    int scope;  // index in the ScopeData
+    int scope;     // index in the ScopeData
+    int ports;     // the block's inputs, recorded one after the other
+    size_t width;  // their compiled widths added up: a row is 1 + width values
     double last_time;
   };
   ScopeData* out_;
   std::vector<Source> sources_;
-  std::vector<double> row_;
 };
 
 }  // namespace wiresim

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "engine/diagnostics.h"
@@ -69,6 +70,21 @@ std::string MissingRuns(const SweepFile& sweep, const std::map<long, MergedRow>&
   return std::to_string(missing) + " run" + (missing == 1 ? "" : "s") + " missing: " + list;
 }
 
+// The first shard's inputs.sha256, then the lines of the other shards' that it lacks: a data
+// file only some runs name (a grid over FromFile's `file`) may be in some shards only. Every
+// shard's digests were checked against the files as they are now, so a path has one digest.
+std::string MergedDigests(const std::vector<std::string>& shard_dirs) {
+  std::string text;
+  std::set<std::string> lines;
+  for (size_t k = 0; k < shard_dirs.size(); ++k) {
+    std::istringstream in(ReadWhole(fs::path(shard_dirs[k]) / "inputs.sha256"));
+    int n = 0;
+    for (std::string line; std::getline(in, line);)
+      if ((++n > 1 || k == 0) && lines.insert(line).second) text += line + "\n";
+  }
+  return text;
+}
+
 void WriteFile(const fs::path& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text;
@@ -105,7 +121,7 @@ long MergeSweepShards(const SweepFile& sweep, const std::vector<std::string>& sh
       fs::copy(kept, fs::path(dir) / "runs",
                fs::copy_options::recursive | fs::copy_options::overwrite_existing);
   }
-  WriteFile(fs::path(dir) / "inputs.sha256", ReadWhole(fs::path(shard_dirs[0]) / "inputs.sha256"));
+  WriteFile(fs::path(dir) / "inputs.sha256", MergedDigests(shard_dirs));
   WriteFile(fs::path(dir) / "messages.csv", messages);
   WriteFile(fs::path(dir) / "summary.csv", summary);
   return static_cast<long>(rows.size());

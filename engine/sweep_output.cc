@@ -1,5 +1,7 @@
 #include "engine/sweep_output.h"
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <sstream>
 
@@ -53,7 +55,8 @@ void SweepOutput::LoadExisting() {
   const std::string summary_path = Join(dir_, "summary.csv");
   if (!std::filesystem::exists(summary_path)) return;
   const SourceLoc where{summary_path, 0, 0};
-  CheckInputDigests(dir_, sweep_.path);
+  // The data files earlier runs read stay listed, whether or not this session's runs read them.
+  NoteFiles(CheckInputDigests(dir_, sweep_.path));
   std::vector<std::string> records = CsvRecords(ReadWhole(summary_path));
   if (records.empty() || records[0] != SummaryHeader(sweep_))
     throw DiagramError(where,
@@ -96,13 +99,43 @@ void SweepOutput::Keep(long run, Rows rows) {
   rows_[run] = std::move(rows);
 }
 
+void SweepOutput::NoteFiles(const std::vector<std::string>& files) {
+  for (const std::string& f : files)
+    if (std::find(inputs_.begin(), inputs_.end(), f) == inputs_.end() &&
+        !std::binary_search(extra_.begin(), extra_.end(), f))
+      extra_.insert(std::upper_bound(extra_.begin(), extra_.end(), f), f);
+}
+
+void SweepOutput::WriteDigests(const std::vector<std::string>& files) {
+  std::vector<std::string> first;  // `files` may be inputs_ itself
+  for (const std::string& f : files)
+    if (std::find(first.begin(), first.end(), f) == first.end()) first.push_back(f);
+  std::vector<std::string> known = std::move(inputs_);
+  known.insert(known.end(), extra_.begin(), extra_.end());
+  inputs_ = std::move(first);
+  extra_.clear();
+  NoteFiles(known);
+  std::vector<std::string> all = inputs_;
+  all.insert(all.end(), extra_.begin(), extra_.end());
+  WriteInputDigests(dir_, sweep_.path, all);
+}
+
 void SweepOutput::Add(const RunResult& r) {
+  if (!r.files_read.empty()) {
+    const size_t known = inputs_.size() + extra_.size();
+    NoteFiles(r.files_read);
+    if (inputs_.size() + extra_.size() != known) WriteDigests(inputs_);
+  }
   if (r.kept) r.kept->WriteCsv(Join(Join(dir_, "runs"), std::to_string(r.run)));
   Keep(r.run, {SummaryRow(sweep_, r), MessageRow(r)});
   WriteReady();
 }
 
-void SweepOutput::AddRows(long run, std::string summary, std::string message) {
+void SweepOutput::AddRows(long run, std::string summary, std::string message,
+                          const std::vector<std::string>& files_read) {
+  const size_t known = inputs_.size() + extra_.size();
+  NoteFiles(files_read);
+  if (inputs_.size() + extra_.size() != known) WriteDigests(inputs_);
   Keep(run, {std::move(summary), std::move(message)});
   WriteReady();
 }
@@ -126,7 +159,12 @@ void SweepOutput::WriteReady() {
     }
     ++next_;
   }
-  if (wrote) {
+  // Flushed at most every 50 ms (and by Finish): two write calls per run were most of the
+  // calling thread's work, which on a machine with as many workers as cores takes a core from
+  // a worker. A kill between flushes loses rows done but not written; --resume runs them again.
+  const auto now = std::chrono::steady_clock::now();
+  if (wrote && now - last_flush_ > std::chrono::milliseconds(50)) {
+    last_flush_ = now;
     summary_.flush();
     messages_.flush();
     if (!summary_ || !messages_)
@@ -153,7 +191,7 @@ void WriteInputDigests(const std::string& dir, const std::string& sweep_path,
   if (!out) throw std::runtime_error("cannot write '" + Join(dir, "inputs.sha256") + "'");
 }
 
-void CheckInputDigests(const std::string& dir, const std::string& sweep_path) {
+std::vector<std::string> CheckInputDigests(const std::string& dir, const std::string& sweep_path) {
   const std::string path = Join(dir, "inputs.sha256");
   const SourceLoc where{path, 0, 0};
   std::ifstream in(path);
@@ -163,6 +201,7 @@ void CheckInputDigests(const std::string& dir, const std::string& sweep_path) {
                        "made it, refusing to mix");
   std::string line;
   int n = 0;
+  std::vector<std::string> files;
   while (std::getline(in, line)) {
     ++n;
     const size_t sep = line.find("  ");
@@ -180,8 +219,10 @@ void CheckInputDigests(const std::string& dir, const std::string& sweep_path) {
       throw DiagramError({path, n, 67}, "--resume: '" + now_path +
                                             "' is not what the summary was made from (its "
                                             "SHA-256 differs); refusing to mix results");
+    if (n > 1) files.push_back(file);
   }
   if (n == 0) throw DiagramError(where, "--resume: inputs.sha256 is empty");
+  return files;
 }
 
 }  // namespace wiresim

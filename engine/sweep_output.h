@@ -1,13 +1,15 @@
 // A sweep's output directory: summary.csv and messages.csv in run order, the kept runs' Scope
 // CSVs under runs/<run>/, and inputs.sha256 (the digests --resume checks).
 //
-// Rows are written as soon as every run before them is written, so summary.csv always holds
-// whole rows in run order; Finish() writes whatever is left (after an interrupt, the rows done
-// beyond a gap), so a later --resume has only the missing runs to do. A row is dropped from
-// memory once written: a sweep holds only the rows that wait for an earlier run (at most about
+// Rows are written in run order as soon as every run before them is written, and flushed to the
+// file at most every 50 ms; Finish() writes whatever is left (after an interrupt, the rows done
+// beyond a gap), so a later --resume has only the missing runs to do (a process killed
+// outright may leave a last row cut short, which --resume drops and runs again). A row is dropped
+// from memory once written: a sweep holds only the rows that wait for an earlier run (at most about
 // one per worker), so its memory does not grow with the number of runs.
 #pragma once
 
+#include <chrono>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -33,10 +35,16 @@ class SweepOutput {
 
   // Creates DIR, truncates and starts both files (the rows already loaded are written again).
   void Begin();
-  // One run's result: its rows (written when their turn comes) and its kept Scope CSVs.
+  // Writes DIR/inputs.sha256: the sweep file, then `files` (SweepRunner::InputPaths), then
+  // every other file a run reported (RunResult::files_read) or the loaded digests listed,
+  // sorted, so that the list does not depend on which worker read a file first.
+  void WriteDigests(const std::vector<std::string>& files);
+  // One run's result: its rows (written when their turn comes) and its kept Scope CSVs. A file
+  // the run reports that inputs.sha256 does not list yet is added to it before the rows.
   void Add(const RunResult& r);
   // A run's rows made elsewhere (another MPI rank), its kept CSVs already written.
-  void AddRows(long run, std::string summary, std::string message);
+  void AddRows(long run, std::string summary, std::string message,
+               const std::vector<std::string>& files_read = {});
   // Writes every row not yet written, in run order, and closes the files.
   void Finish();
 
@@ -47,6 +55,7 @@ class SweepOutput {
     std::string summary, message;
   };
   void Keep(long run, Rows rows);
+  void NoteFiles(const std::vector<std::string>& files);
   void WriteReady();
   void WriteRows(const Rows& rows);
 
@@ -57,14 +66,18 @@ class SweepOutput {
   long next_ = 0;              // the first run whose row is not yet written
   long done_count_ = 0;        // runs done or loaded, written or not
   std::ofstream summary_, messages_;
+  std::chrono::steady_clock::time_point last_flush_{};
+  std::vector<std::string> inputs_;  // the files of the last WriteDigests, in its order
+  std::vector<std::string> extra_;   // files beyond those, sorted
 };
 
 // DIR/inputs.sha256: "DIGEST  PATH" lines (as sha256sum prints them), the sweep file first,
 // then every diagram file the sweep read.
 void WriteInputDigests(const std::string& dir, const std::string& sweep_path,
                        const std::vector<std::string>& files);
-// Throws a DiagramError when DIR has no digests or any input differs from them.
-void CheckInputDigests(const std::string& dir, const std::string& sweep_path);
+// Throws a DiagramError when DIR has no digests or any input differs from them. Returns the
+// files listed after the sweep file.
+std::vector<std::string> CheckInputDigests(const std::string& dir, const std::string& sweep_path);
 
 // Splits CSV text into records (a quoted field may hold line breaks); each keeps its newline.
 // A last record without a newline (a row cut short) is dropped.

@@ -72,6 +72,18 @@ void CheckMetricColumn(const SweepMetric& m, const CompiledDiagram& cd) {
                                 (scopes.empty() ? "" : " (Scopes: " + Join(scopes) + ")"));
 }
 
+// The files of `cd` that `worker` has not reported yet (every one, without a worker).
+void ReportFiles(const CompiledDiagram& cd, SweepWorker* worker, RunResult* r) {
+  for (const std::string& f : cd.flat.files_read) {
+    if (worker != nullptr) {
+      std::vector<std::string>& seen = worker->files_reported;
+      if (std::find(seen.begin(), seen.end(), f) != seen.end()) continue;
+      seen.push_back(f);
+    }
+    r->files_read.push_back(f);
+  }
+}
+
 bool Keeps(KeepPolicy keep, RunStatus status) {
   if (keep == KeepPolicy::kAll) return status != RunStatus::kInvalid;
   return keep == KeepPolicy::kFailed && status == RunStatus::kFailed;
@@ -94,7 +106,9 @@ const char* RunStatusName(RunStatus s) {
 }
 
 SweepRunner::SweepRunner(const SweepFile& sweep)
-    : sweep_(sweep), cache_(std::make_shared<DiagramFileCache>()) {}
+    : sweep_(sweep), cache_(std::make_shared<DiagramFileCache>()) {
+  for (const SweepMetric& m : sweep_.metrics) metric_args_ = metric_args_ || !m.args.empty();
+}
 
 CompileOptions SweepRunner::BaseOptions() const {
   CompileOptions options;
@@ -133,10 +147,9 @@ RunResult SweepRunner::Run(long run, const volatile std::sig_atomic_t* interrupt
   RunResult r;
   r.run = run;
   const RunPoint point = MakeRunPoint(sweep_, run);
-  auto data = std::make_unique<ScopeData>();
+  SweepWorker own_worker;  // no worker: this run's own buffers, dropped at its end
   std::unique_ptr<CompiledDiagram> own;
   CompiledDiagram* cd = nullptr;
-  std::unique_ptr<ScopeCapture> capture;
   std::unique_ptr<Simulator> sim;
   try {
     if (worker != nullptr) {
@@ -149,11 +162,22 @@ RunResult SweepRunner::Run(long run, const volatile std::sig_atomic_t* interrupt
       own = CompileDiagramFile(sweep_.diagram, options);
       cd = own.get();
     }
-    capture = std::make_unique<ScopeCapture>(*cd, data.get());
+    ReportFiles(*cd, worker, &r);
+    SweepWorker& w = worker ? *worker : own_worker;
+    const long compiles = worker ? worker->diagram->compiles() : 0;
+    if (w.data && w.capture && w.captured == compiles) {
+      // Re-bound blocks have the structure of those they replaced: the same Scopes and columns.
+      for (ScopeData::Scope& s : w.data->mutable_scopes()) s.values.clear();
+      w.capture->Rewind();
+    } else {
+      w.data = std::make_unique<ScopeData>();
+      w.capture = std::make_unique<ScopeCapture>(*cd, w.data.get());
+      w.captured = compiles;
+    }
     RunOptions ro;
     ro.record = false;
     ro.interrupt = interrupt;
-    ro.extra_sinks = {capture.get()};
+    ro.extra_sinks = {w.capture.get()};
     sim = std::make_unique<Simulator>(*cd, ro);
   } catch (const DiagramError& e) {
     r.status = RunStatus::kInvalid;
@@ -184,15 +208,33 @@ RunResult SweepRunner::Run(long run, const volatile std::sig_atomic_t* interrupt
     r.steps = sim->stats().steps;
     r.message = e.what();
   }
-  ComputeMetrics(point, *data, &r);
-  if (Keeps(sweep_.keep, r.status)) r.kept = std::move(data);
+  SweepWorker& w = worker ? *worker : own_worker;
+  ComputeMetrics(point, *w.data, &w, &r);
+  if (Keeps(sweep_.keep, r.status)) {
+    r.kept = std::move(w.data);
+    w.capture.reset();
+  }
   return r;
 }
 
-void SweepRunner::ComputeMetrics(const RunPoint& point, const ScopeData& data, RunResult* r) const {
+namespace {
+
+// Column `c` of every row of `scope`, into `out` (its capacity kept from run to run).
+std::span<const double> CopyColumn(const ScopeData::Scope& scope, int c, std::vector<double>* out) {
+  const size_t n = scope.columns.size(), rows = scope.rows();
+  out->resize(rows);
+  for (size_t k = 0; k < rows; ++k) (*out)[k] = scope.values[k * n + static_cast<size_t>(c)];
+  return *out;
+}
+
+}  // namespace
+
+void SweepRunner::ComputeMetrics(const RunPoint& point, const ScopeData& data, SweepWorker* worker,
+                                 RunResult* r) const {
   r->metrics.assign(sweep_.metrics.size(), std::nullopt);
   if (sweep_.metrics.empty()) return;
-  Workspace ws = MetricWorkspace(sweep_, point);
+  // Only metrics with arguments need the run's names (parsed from their values).
+  Workspace ws = metric_args_ ? MetricWorkspace(sweep_, point) : Workspace();
   for (size_t k = 0; k < sweep_.metrics.size(); ++k) {
     const SweepMetric& m = sweep_.metrics[k];
     const ScopeData::Scope* scope = data.Find(m.scope);
@@ -205,7 +247,8 @@ void SweepRunner::ComputeMetrics(const RunPoint& point, const ScopeData& data, R
     } catch (const DiagramError&) {
       continue;
     }
-    r->metrics[k] = ComputeMetric(m.function, scope->Column(0), scope->Column(c), args);
+    r->metrics[k] = ComputeMetric(m.function, CopyColumn(*scope, 0, &worker->time),
+                                  CopyColumn(*scope, c, &worker->column), args);
   }
 }
 

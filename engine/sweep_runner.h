@@ -30,11 +30,23 @@ struct RunResult {
   std::vector<std::optional<double>> metrics;  // parallel to SweepFile::metrics
   std::string message;                         // of a failed or invalid run
   std::unique_ptr<ScopeData> kept;             // the Scope data, when `keep` selects the run
+  // Files the run's diagram was made from (diagram and data files) that its worker has not
+  // reported with an earlier run: usually none. The output adds them to inputs.sha256 before
+  // the run's row, so --resume checks data files that only some runs name.
+  std::vector<std::string> files_read;
 };
 
-// What one worker thread keeps from run to run: its compiled diagram.
+// What one worker thread keeps from run to run: its compiled diagram, the files its runs have
+// reported in RunResult::files_read, and the buffers a run fills (the Scope data and its
+// capture, the metrics' columns), reused while re-binding keeps the diagram's structure, so
+// that a run allocates next to nothing of its own.
 struct SweepWorker {
   std::unique_ptr<RebindableDiagram> diagram;
+  std::vector<std::string> files_reported;
+  std::unique_ptr<ScopeData> data;        // null after a run that kept its data
+  std::unique_ptr<ScopeCapture> capture;  // into `data`, for the diagram of `captured`
+  long captured = -1;                     // diagram->compiles() when `capture` was made
+  std::vector<double> time, column;       // a metric's columns
 };
 
 class SweepRunner {
@@ -60,12 +72,14 @@ class SweepRunner {
   std::vector<std::string> InputPaths() const;
 
  private:
-  void ComputeMetrics(const RunPoint& point, const ScopeData& data, RunResult* r) const;
+  void ComputeMetrics(const RunPoint& point, const ScopeData& data, SweepWorker* worker,
+                      RunResult* r) const;
   CompileOptions BaseOptions() const;
 
   const SweepFile& sweep_;
   std::shared_ptr<DiagramFileCache> cache_;
   std::vector<std::string> data_files_;  // found by Validate()
+  bool metric_args_ = false;             // some metric has arguments (so a workspace)
 };
 
 // The summary's header line and a run's row (each ending in a newline).

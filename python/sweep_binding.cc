@@ -47,7 +47,7 @@ py::dict Sweep(const std::string& path, int jobs, const std::string& output_dir)
   if (!output_dir.empty()) {
     output.emplace(sweep, output_dir, [](long) { return true; });
     output->Begin();
-    WriteInputDigests(output_dir, sweep.path, runner.InputPaths());
+    output->WriteDigests(runner.InputPaths());
   }
   std::vector<long> runs(static_cast<size_t>(sweep.total_runs()));
   for (size_t i = 0; i < runs.size(); ++i) runs[i] = static_cast<long>(i);
@@ -70,7 +70,7 @@ py::dict Sweep(const std::string& path, int jobs, const std::string& output_dir)
     if (output) {
       output->Finish();
       // Diagram files a run's values named (a grid over a subsystem's file) were read too.
-      WriteInputDigests(output_dir, sweep.path, runner.InputPaths());
+      output->WriteDigests(runner.InputPaths());
     }
   }
   signals.Rethrow();

@@ -247,6 +247,44 @@ connections:
   EXPECT_EQ(ReadAll(dir + "/out/summary.csv"), summary);
 }
 
+// A data file that only some runs name (a grid over FromFile's `file`) is in inputs.sha256 too,
+// from the run that first read it: changing it refuses --resume, whichever worker ran it.
+TEST(SweepCli, ResumeRefusesAChangedDataFileThatOnlyOneRunNames) {
+  for (const char* jobs : {"1", "2"}) {
+    SCOPED_TRACE(std::string("--jobs ") + jobs);
+    std::string dir = TempDir();
+    Write(dir, "a.csv", "time,u\n0,1\n1,2\n");
+    Write(dir, "b.csv", "time,u\n0,5\n1,7\n");
+    Write(dir, "lag.yaml", R"(wiresim: 1
+simulation: {stop_time: 1}
+blocks:
+  u: {type: FromFile, file: a.csv}
+  scope: {type: Scope, inputs: [y]}
+connections:
+  - u -> scope.y
+)");
+    Write(dir, "sweep.yaml",
+          "wiresim_sweep: 1\ndiagram: lag.yaml\ngrid: {u.file: [a.csv, a.csv, b.csv, a.csv]}\n"
+          "metrics: {y: final(scope.y)}\n");
+    const std::string run = std::string("sweep sweep.yaml -o out -q --jobs ") + jobs;
+    auto r = RunCli(run, dir);
+    ASSERT_EQ(r.exit_status, 0) << r.err;
+    const std::string summary = ReadAll(dir + "/out/summary.csv");
+    // Run 2 read b.csv: its final value, 7.
+    EXPECT_NE(summary.find("\n2,b.csv,ok,1,"), std::string::npos) << summary;
+    EXPECT_NE(summary.find(",7\n3,"), std::string::npos) << summary;
+    EXPECT_NE(ReadAll(dir + "/out/inputs.sha256").find("  b.csv\n"), std::string::npos);
+    ASSERT_EQ(RunCli(run + " --resume", dir).exit_status, 0);
+
+    Write(dir, "b.csv", "time,u\n0,5\n1,8\n");
+    r = RunCli(run + " --resume", dir);
+    EXPECT_EQ(r.exit_status, 2);
+    EXPECT_NE(r.err.find("'b.csv' is not what the summary was made from"), std::string::npos)
+        << r.err;
+    EXPECT_EQ(ReadAll(dir + "/out/summary.csv"), summary);
+  }
+}
+
 }  // namespace
 }  // namespace wiresim
 

@@ -118,7 +118,7 @@ int SweepOnRank(const SweepArgs& args, const MpiWorld& mpi, long shard, long sha
     SweepOutput output(sweep, args.output_dir, expected);
     if (args.resume) output.LoadExisting();
     output.Begin();
-    WriteInputDigests(args.output_dir, sweep.path, runner.InputPaths());
+    output.WriteDigests(runner.InputPaths());
 
     std::vector<long> todo;
     for (long i = 0; i < sweep.total_runs(); ++i)
@@ -135,9 +135,10 @@ int SweepOnRank(const SweepArgs& args, const MpiWorld& mpi, long shard, long sha
     options.interrupt = &g_sweep_interrupt;
     if (bar) options.tick = [&progress] { progress.Draw(); };
     MpiDispatcher dispatcher(
-        mpi.size, [&](long run, RunStatus status, std::string summary, std::string message) {
+        mpi.size, [&](long run, RunStatus status, std::string summary, std::string message,
+                      const std::vector<std::string>& files_read) {
           progress.Count(status);
-          output.AddRows(run, std::move(summary), std::move(message));
+          output.AddRows(run, std::move(summary), std::move(message), files_read);
         });
     if (mpi.active())
       options.serve = [&dispatcher](const std::function<long()>& take) { dispatcher.Serve(take); };
@@ -151,7 +152,7 @@ int SweepOnRank(const SweepArgs& args, const MpiWorld& mpi, long shard, long sha
     }
     output.Finish();
     // Diagram files a run's values named (a grid over a subsystem's file) were read too.
-    WriteInputDigests(args.output_dir, sweep.path, runner.InputPaths());
+    output.WriteDigests(runner.InputPaths());
     if (bar) progress.Clear();
     if (!complete) {
       std::cerr << "wiresim: sweep interrupted; " << args.output_dir

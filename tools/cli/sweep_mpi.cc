@@ -69,8 +69,10 @@ const WiresimMpiOps* LoadMpiModule() {
 
 #endif
 
-constexpr int kResultTag = 1;  // rank > 0 -> 0: {run, status, summary length} + rows
-constexpr int kRunTag = 2;     // 0 -> rank > 0: the next run, or -1 (stop)
+// rank > 0 -> 0: {run, status, summary length, message length}, the rows, then the run's
+// RunResult::files_read, each ending in a newline.
+constexpr int kResultTag = 1;
+constexpr int kRunTag = 2;  // 0 -> rank > 0: the next run, or -1 (stop)
 // A message to rank 0 is a run's result (run >= 0) or a request without one; every one but
 // kLeaving is answered with one run (or -1). kLeaving: the rank asks for nothing more.
 constexpr std::int64_t kRequest = -1, kLeaving = -2;
@@ -80,12 +82,18 @@ constexpr int kRunsAhead = 2;
 
 void SendResult(std::int64_t run, const RunResult* r, const SweepFile& sweep) {
   std::string summary = r ? SummaryRow(sweep, *r) : "", message = r ? MessageRow(*r) : "";
-  std::vector<char> buf(3 * sizeof(std::int64_t) + summary.size() + message.size());
-  const std::int64_t head[3] = {run, r ? static_cast<std::int64_t>(r->status) : 0,
-                                static_cast<std::int64_t>(summary.size())};
-  std::memcpy(buf.data(), head, sizeof head);
-  std::memcpy(buf.data() + sizeof head, summary.data(), summary.size());
-  std::memcpy(buf.data() + sizeof head + summary.size(), message.data(), message.size());
+  std::string files;
+  if (r)
+    for (const std::string& f : r->files_read) files += f + "\n";
+  const std::int64_t head[4] = {run, r ? static_cast<std::int64_t>(r->status) : 0,
+                                static_cast<std::int64_t>(summary.size()),
+                                static_cast<std::int64_t>(message.size())};
+  std::vector<char> buf(sizeof head + summary.size() + message.size() + files.size());
+  char* at = buf.data();
+  std::memcpy(at, head, sizeof head);
+  std::memcpy(at += sizeof head, summary.data(), summary.size());
+  std::memcpy(at += summary.size(), message.data(), message.size());
+  std::memcpy(at + message.size(), files.data(), files.size());
   g_mpi->send(buf.data(), static_cast<int>(buf.size()), 0, kResultTag);
 }
 
@@ -173,7 +181,7 @@ bool MpiDispatcher::HandleOne(bool block, const std::function<long()>& take) {
   }
   std::vector<char> buf(static_cast<size_t>(bytes));
   g_mpi->recv(buf.data(), bytes, from, kResultTag);
-  std::int64_t head[3];
+  std::int64_t head[4];
   std::memcpy(head, buf.data(), sizeof head);
   long& handed = handed_[static_cast<size_t>(from)];
   if (head[0] == kLeaving) {
@@ -184,9 +192,16 @@ bool MpiDispatcher::HandleOne(bool block, const std::function<long()>& take) {
   if (head[0] >= 0) {
     --handed;
     const char* text = buf.data() + sizeof head;
-    const size_t summary = static_cast<size_t>(head[2]);
+    const size_t summary = static_cast<size_t>(head[2]), message = static_cast<size_t>(head[3]);
+    std::vector<std::string> files;
+    const char* end = buf.data() + buf.size();
+    for (const char* f = text + summary + message; f < end;) {
+      const char* nl = std::find(f, end, '\n');
+      files.emplace_back(f, nl);
+      f = nl + 1;
+    }
     on_rows_(head[0], static_cast<RunStatus>(head[1]), std::string(text, summary),
-             std::string(text + summary, buf.size() - sizeof head - summary));
+             std::string(text + summary, message), files);
   }
   const std::int64_t next = take();
   g_mpi->send(&next, sizeof next, from, kRunTag);

@@ -38,7 +38,8 @@ bool ServeRank0(const SweepRunner& runner, const std::string& output_dir,
 class MpiDispatcher {
  public:
   using OnRows =
-      std::function<void(long run, RunStatus status, std::string summary, std::string message)>;
+      std::function<void(long run, RunStatus status, std::string summary, std::string message,
+                         const std::vector<std::string>& files_read)>;
   MpiDispatcher(int size, OnRows on_rows);
   // Answers every message waiting (ExecuteOptions::serve).
   void Serve(const std::function<long()>& take);
