@@ -99,7 +99,13 @@ void ScopeCapture::Record(const Evaluator& ev, double t, long grid_index, bool f
       const std::span<const double> in = ev.input(s.block, i);
       if (in.size() > static_cast<size_t>(end - p))
         throw std::logic_error("ScopeCapture: an input wider than its compiled width");
-      for (double x : in) *p++ = x;
+      // Most Scope inputs are scalars: a copy loop's vector set-up would cost more than the copy.
+      if (in.size() == 1) {
+        *p++ = in[0];
+      } else {
+        std::memcpy(p, in.data(), in.size() * sizeof(double));
+        p += in.size();
+      }
     }
     if (p != end) throw std::logic_error("ScopeCapture: an input narrower than its compiled width");
   }
