@@ -13,10 +13,12 @@ namespace wiresim {
 
 namespace {
 
-// What the workers share: the next run to take, and the results not yet handed over.
+// What the workers share: the next run to take, and the results not yet handed over. `next` has
+// a cache line of its own: the workers' fetch_add on it does not invalidate the line the mutex
+// and the results live on, which the calling thread reads.
 struct WorkQueue {
-  std::atomic<size_t> next{0};
-  std::mutex mutex;
+  alignas(64) std::atomic<size_t> next{0};
+  alignas(64) std::mutex mutex;
   std::condition_variable ready;
   std::deque<RunResult> results;
   int workers_left = 0;
@@ -45,9 +47,10 @@ void Work(const SweepRunner& runner, const std::vector<long>& runs, const Execut
       r.message = e.what();
       r.metrics.assign(runner.sweep().metrics.size(), std::nullopt);
     }
+    // No wake-up per run: the calling thread collects the results in batches, every 100 ms
+    // (1 ms when it serves MPI ranks), instead of taking a core from a worker for every run.
     std::lock_guard<std::mutex> lock(q.mutex);
     q.results.push_back(std::move(r));
-    q.ready.notify_one();
   }
   std::lock_guard<std::mutex> lock(q.mutex);
   --q.workers_left;
@@ -73,7 +76,7 @@ bool ExecuteRuns(const SweepRunner& runner, const std::vector<long>& runs,
   auto last_tick = std::chrono::steady_clock::now();
   std::unique_lock<std::mutex> lock(q.mutex);
   while (true) {
-    q.ready.wait_for(lock, wait, [&q] { return !q.results.empty() || q.workers_left == 0; });
+    q.ready.wait_for(lock, wait, [&q] { return q.workers_left == 0; });
     std::deque<RunResult> batch;
     batch.swap(q.results);
     const bool finished = q.workers_left == 0;
