@@ -19,6 +19,9 @@ std::string ReadWhole(const std::string& path) {
   return text.str();
 }
 
+// The resumed summary and messages are written as summary.csv.new and messages.csv.new first.
+constexpr const char* kNewSuffix = ".new";
+
 std::string Join(const std::string& dir, const std::string& name) {
   return (std::filesystem::path(dir) / name).string();
 }
@@ -68,6 +71,7 @@ void SweepOutput::LoadExisting() {
       throw DiagramError({summary_path, static_cast<int>(i + 1), 1},
                          "--resume: a row that is not a run of this sweep");
     Keep(run, {records[i], ""});
+    last_loaded_ = std::max(last_loaded_, run);
   }
   for (const std::string& m : CsvRecords(ReadWhole(Join(dir_, "messages.csv")))) {
     const long run = SummaryRowRun(m);
@@ -81,12 +85,32 @@ void SweepOutput::Begin() {
   if (ec || !std::filesystem::is_directory(dir_))
     throw DiagramError(
         {}, "cannot create output directory '" + dir_ + "'" + (ec ? ": " + ec.message() : ""));
-  summary_.open(Join(dir_, "summary.csv"), std::ios::binary | std::ios::trunc);
-  messages_.open(Join(dir_, "messages.csv"), std::ios::binary | std::ios::trunc);
+  // A resumed summary is rewritten beside the old one, which stays until the new one holds all
+  // its rows (ReplaceOldSummary): the rows loaded after a gap wait in memory for the runs that
+  // fill it, and a process killed meanwhile must not take them with it.
+  replacing_ = last_loaded_ >= 0;
+  const std::string suffix = replacing_ ? kNewSuffix : "";
+  summary_.open(Join(dir_, "summary.csv") + suffix, std::ios::binary | std::ios::trunc);
+  messages_.open(Join(dir_, "messages.csv") + suffix, std::ios::binary | std::ios::trunc);
   if (!summary_ || !messages_) throw DiagramError({}, "cannot write the summary in '" + dir_ + "'");
   summary_ << SummaryHeader(sweep_);
   messages_ << "run,status,message\n";
   WriteReady();
+}
+
+void SweepOutput::ReplaceOldSummary() {
+  summary_.flush();
+  messages_.flush();
+  if (!summary_ || !messages_)
+    throw std::runtime_error("cannot write the summary in '" + dir_ + "'");
+  // The messages first: killed between the two renames, the old summary keeps its messages.
+  for (const char* name : {"messages.csv", "summary.csv"}) {
+    std::error_code ec;
+    std::filesystem::rename(Join(dir_, name) + kNewSuffix, Join(dir_, name), ec);
+    if (ec) throw std::runtime_error("cannot replace '" + Join(dir_, name) + "': " + ec.message());
+  }
+  replacing_ = false;
+  unflushed_ = false;
 }
 
 bool SweepOutput::Done(long run) const {
@@ -159,22 +183,35 @@ void SweepOutput::WriteReady() {
     }
     ++next_;
   }
+  if (replacing_ && next_ > last_loaded_) {
+    ReplaceOldSummary();
+    return;
+  }
+  unflushed_ = unflushed_ || wrote;
+  FlushIfDue();
+}
+
+void SweepOutput::FlushIfDue() {
   // Flushed at most every 50 ms (and by Finish): two write calls per run were most of the
   // calling thread's work, which on a machine with as many workers as cores takes a core from
   // a worker. A kill between flushes loses rows done but not written; --resume runs them again.
+  // The sweep's calling thread also calls this on every wake-up (at least every 100 ms), so a
+  // row written just after a flush reaches the file then, not only with the next run's row.
+  if (!unflushed_) return;
   const auto now = std::chrono::steady_clock::now();
-  if (wrote && now - last_flush_ > std::chrono::milliseconds(50)) {
-    last_flush_ = now;
-    summary_.flush();
-    messages_.flush();
-    if (!summary_ || !messages_)
-      throw std::runtime_error("cannot write the summary in '" + dir_ + "'");
-  }
+  if (now - last_flush_ <= std::chrono::milliseconds(50)) return;
+  last_flush_ = now;
+  unflushed_ = false;
+  summary_.flush();
+  messages_.flush();
+  if (!summary_ || !messages_)
+    throw std::runtime_error("cannot write the summary in '" + dir_ + "'");
 }
 
 void SweepOutput::Finish() {
   for (const auto& [run, rows] : rows_) WriteRows(rows);
   rows_.clear();
+  if (replacing_) ReplaceOldSummary();  // interrupted before the gaps: still every old row
   summary_.close();
   messages_.close();
   if (!summary_ || !messages_)

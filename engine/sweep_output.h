@@ -33,7 +33,9 @@ class SweepOutput {
   // Rows held in memory: done, but waiting for an earlier run before they can be written.
   size_t pending_rows() const { return rows_.size(); }
 
-  // Creates DIR, truncates and starts both files (the rows already loaded are written again).
+  // Creates DIR and starts both files. On --resume the rows loaded are written again into
+  // summary.csv.new and messages.csv.new, which replace the old files (one rename each) once they
+  // hold every loaded row: until then a process killed outright leaves the old files whole.
   void Begin();
   // Writes DIR/inputs.sha256: the sweep file, then `files` (SweepRunner::InputPaths), then
   // every other file a run reported (RunResult::files_read) or the loaded digests listed,
@@ -45,6 +47,10 @@ class SweepOutput {
   // A run's rows made elsewhere (another MPI rank), its kept CSVs already written.
   void AddRows(long run, std::string summary, std::string message,
                const std::vector<std::string>& files_read = {});
+  // Flushes the rows written since the last flush if that was more than 50 ms ago. Writing a
+  // row calls it; the sweep's calling thread calls it on every wake-up too, so that a row done
+  // reaches the file within about 0.1 s even when no other row follows it for a long time.
+  void FlushIfDue();
   // Writes every row not yet written, in run order, and closes the files.
   void Finish();
 
@@ -58,6 +64,7 @@ class SweepOutput {
   void NoteFiles(const std::vector<std::string>& files);
   void WriteReady();
   void WriteRows(const Rows& rows);
+  void ReplaceOldSummary();  // flush, rename the .new files over the old ones
 
   const SweepFile& sweep_;
   std::string dir_;
@@ -65,6 +72,9 @@ class SweepOutput {
   std::map<long, Rows> rows_;  // the rows known (loaded or done) and not yet written, by run
   long next_ = 0;              // the first run whose row is not yet written
   long done_count_ = 0;        // runs done or loaded, written or not
+  long last_loaded_ = -1;      // the last run LoadExisting found, -1 for none
+  bool replacing_ = false;     // writing the .new files of a resumed summary
+  bool unflushed_ = false;     // rows written since the last flush
   std::ofstream summary_, messages_;
   std::chrono::steady_clock::time_point last_flush_{};
   std::vector<std::string> inputs_;  // the files of the last WriteDigests, in its order

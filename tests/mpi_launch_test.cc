@@ -77,9 +77,10 @@ TEST(MpiLaunch, RanksEndedBySigtermLeaveASummaryThatResumeCompletes) {
 #else
   const std::string dir = TempDir();
   Write(dir, "osc.yaml", kOscillator);
-  // 8 quick runs, then 6 slow ones that are still running when the signal comes.
+  // 8 quick runs, then 6 slow ones (about 0.2 s each) that are still running when the signal
+  // comes: rows reach the file at most every 50 ms, so the window must be wider than that.
   std::string grid = "[10, 10.5, 11, 11.5, 12, 12.5, 13, 13.5";
-  for (int w = 3000; w < 3006; ++w) grid += ", " + std::to_string(w);
+  for (int w = 20000; w < 20006; ++w) grid += ", " + std::to_string(w);
   Write(dir, "s.yaml",
         "wiresim_sweep: 1\ndiagram: osc.yaml\ngrid: {w: " + grid +
             "]}\nmetrics: {peak: max_abs(scope.y)}\n");

@@ -11,6 +11,7 @@
 #include "engine/sweep_output.h"
 #include "engine/sweep_runner.h"
 #include "test_util.h"
+#include "tests/sweep_rows.h"
 
 namespace wiresim {
 namespace {
@@ -56,13 +57,7 @@ connections:
   EXPECT_LT(PeakResidentKb() - at_100, 512) << "kB of growth over 1,900 runs";
 }
 
-RunResult Done(long run, double x) {
-  RunResult r;
-  r.run = run;
-  r.end_time = 1;
-  r.metrics = {x};
-  return r;
-}
+using testing::DoneRun;
 
 TEST(SweepMemory, OutputHoldsOnlyTheRowsWaitingForAnEarlierRun) {
   const std::string dir = testing::TempDir();
@@ -77,16 +72,16 @@ TEST(SweepMemory, OutputHoldsOnlyTheRowsWaitingForAnEarlierRun) {
   std::string expected = SummaryHeader(sweep);
   // Runs finish in pairs out of order, as two workers finish them: 1, 0, 3, 2, ...
   for (long i = 0; i < sweep.total_runs(); i += 2) {
-    output.Add(Done(i + 1, 0.5 * static_cast<double>(i + 1)));
+    output.Add(DoneRun(i + 1, 0.5 * static_cast<double>(i + 1)));
     EXPECT_EQ(output.pending_rows(), 1u) << "run " << i + 1 << " waits for run " << i;
     EXPECT_TRUE(output.Done(i + 1));
     EXPECT_FALSE(output.Done(i));
-    output.Add(Done(i, 0.5 * static_cast<double>(i)));
+    output.Add(DoneRun(i, 0.5 * static_cast<double>(i)));
     ASSERT_EQ(output.pending_rows(), 0u) << "rows kept after they were written, run " << i;
     EXPECT_TRUE(output.Done(i));
   }
   for (long i = 0; i < sweep.total_runs(); ++i)
-    expected += SummaryRow(sweep, Done(i, 0.5 * static_cast<double>(i)));
+    expected += SummaryRow(sweep, DoneRun(i, 0.5 * static_cast<double>(i)));
   EXPECT_EQ(output.done_count(), sweep.total_runs());
   output.Finish();
   EXPECT_EQ(testing::ReadAll(dir + "/out/summary.csv"), expected);

@@ -114,6 +114,10 @@ int SweepOnRank(const SweepArgs& args, const MpiWorld& mpi, long shard, long sha
                  : 128 + static_cast<int>(g_sweep_interrupt);
     }
 
+    // Before the output is opened: a signal from here on ends the sweep at its first run with
+    // the summary written whole, never by the default action half way through Begin.
+    std::signal(SIGINT, OnSweepSignal);
+    std::signal(SIGTERM, OnSweepSignal);
     auto expected = [shard, shards](long run) { return run % shards == shard; };
     SweepOutput output(sweep, args.output_dir, expected);
     if (args.resume) output.LoadExisting();
@@ -126,14 +130,14 @@ int SweepOnRank(const SweepArgs& args, const MpiWorld& mpi, long shard, long sha
     SweepProgress progress(sweep.total_runs() / shards + (shard < sweep.total_runs() % shards),
                            output.done_count());
     const bool bar = !args.quiet && isatty(STDERR_FILENO);
-
-    std::signal(SIGINT, OnSweepSignal);
-    std::signal(SIGTERM, OnSweepSignal);
     ExecuteOptions options;
     options.jobs = jobs;
     options.rebind = !args.recompile;
     options.interrupt = &g_sweep_interrupt;
-    if (bar) options.tick = [&progress] { progress.Draw(); };
+    options.tick = [&progress, &output, bar] {
+      output.FlushIfDue();
+      if (bar) progress.Draw();
+    };
     MpiDispatcher dispatcher(
         mpi.size, [&](long run, RunStatus status, std::string summary, std::string message,
                       const std::vector<std::string>& files_read) {
