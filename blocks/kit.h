@@ -77,6 +77,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -101,10 +102,27 @@ using BlockFactory = std::function<std::unique_ptr<Block>(const BlockParams&)>;
 // with a class, Describe<B>(info) makes a new B(params); a type that builds its block from a
 // function (several types of one class, a realisation computed first) passes the function.
 BlockTypeInfo Describe(BlockTypeInfo info, BlockFactory factory);
+// The optional hooks B overrides (Block::Hook): &B::F names Block::F, with Block's own member
+// type, exactly when neither B nor a class between it and Block declares F.
+template <class B>
+constexpr unsigned OverriddenHooks() {
+  unsigned hooks = 0;
+  if constexpr (!std::is_same_v<decltype(&B::UpdateModes), bool (Block::*)(Context&) const>)
+    hooks |= Block::kUpdateModesHook;
+  if constexpr (!std::is_same_v<decltype(&B::CompleteMajorStep), void (Block::*)(Context&) const>)
+    hooks |= Block::kCompleteMajorStepHook;
+  if constexpr (!std::is_same_v<decltype(&B::NextTimeEvent),
+                                double (Block::*)(const Context&) const>)
+    hooks |= Block::kNextTimeEventHook;
+  return hooks;
+}
+
 template <class B>
 BlockTypeInfo Describe(BlockTypeInfo info) {
   return Describe(std::move(info), [](const BlockParams& p) -> std::unique_ptr<Block> {
-    return std::make_unique<B>(p);
+    auto block = std::make_unique<B>(p);
+    block->SetHooks(OverriddenHooks<B>());
+    return block;
   });
 }
 

@@ -252,6 +252,22 @@ class Block {
   int FindInput(const std::string& name) const;
   int FindOutput(const std::string& name) const;
 
+  // ---- which optional run-time hooks the block's class overrides ----
+  // The evaluator calls UpdateModes, CompleteMajorStep and NextTimeEvent only on the blocks
+  // whose class overrides them, so that a major step of a diagram with few modal blocks makes
+  // no virtual call per block that returns the default. kit::Describe<B> sets the mask from B's
+  // declarations at compile time; a block made any other way keeps kAllHooks (every hook is
+  // called). A class that overrides a hook must not rely on the engine calling the default.
+  enum Hook : unsigned {
+    kUpdateModesHook = 1,
+    kCompleteMajorStepHook = 2,
+    kNextTimeEventHook = 4,
+    kAllHooks = 7,
+  };
+  unsigned hooks() const { return hooks_; }
+  bool has_hook(Hook h) const { return (hooks_ & h) != 0; }
+  void SetHooks(unsigned hooks) { hooks_ = hooks; }  // block factories (kit::Describe) only
+
  protected:
   // ---- declarations, in the constructor (ports, sample time) or Setup (states, ZC) ----
   int DeclareInput(const std::string& name, int width = kInheritedWidth,
@@ -281,6 +297,7 @@ class Block {
   int record_decimation_ = 0;
   double max_step_sec_ = kInfinity;
   bool keeps_history_ = false;
+  unsigned hooks_ = kAllHooks;
 };
 
 }  // namespace wiresim

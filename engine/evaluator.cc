@@ -65,6 +65,35 @@ void Evaluator::BuildSchedule() {
   derivative_calls_.clear();
   for (int b : derivative_blocks_)
     derivative_calls_.push_back({cd_.flat.blocks[b].block.get(), &contexts_[b], -1});
+  BuildHookLists();
+}
+
+// The optional hooks are called only where a block's class has them (Block::hooks()): most
+// blocks have neither modes nor a major-step hook nor time events.
+void Evaluator::BuildHookLists() {
+  const size_t n = cd_.flat.blocks.size();
+  completing_blocks_.clear();
+  time_event_blocks_.clear();
+  for (size_t b = 0; b < n; ++b) {
+    const Block& block = *cd_.flat.blocks[b].block;
+    if (block.has_hook(Block::kCompleteMajorStepHook))
+      completing_blocks_.push_back(static_cast<int>(b));
+    if (block.has_hook(Block::kNextTimeEventHook))
+      time_event_blocks_.push_back(static_cast<int>(b));
+  }
+  major_calls_.clear();
+  for (const ScheduleItem& item : cd_.schedule) {
+    if (item.loop >= 0) {
+      major_calls_.push_back({nullptr, nullptr, item.loop, false, false});
+      continue;
+    }
+    const int b = item.block;
+    const CompiledBlock& info = cd_.info[b];
+    if (info.resolved.kind == SampleTime::Kind::kConstant) continue;
+    const Block* block = cd_.flat.blocks[b].block.get();
+    major_calls_.push_back(
+        {block, &contexts_[b], b, block->has_hook(Block::kUpdateModesHook), info.rate_index >= 0});
+  }
 }
 
 // Blocks whose outputs the derivatives may read, directly or through other blocks: every
@@ -187,20 +216,16 @@ bool Evaluator::CalcOutputsMajor() {
   // may have moved), or it is discrete or at an event (where outputs follow the hit or the
   // event, not only the inputs). Until then the pass above already holds the same values.
   bool recompute = run_.event;
-  for (const ScheduleItem& item : cd_.schedule) {
-    if (item.loop >= 0) {
-      SolveLoop(item.loop, true, &changed);
+  for (const MajorCall& call : major_calls_) {
+    if (call.block == nullptr) {
+      SolveLoop(call.index, true, &changed);
       recompute = true;
       continue;
     }
-    const int b = item.block;
-    const CompiledBlock& info = cd_.info[b];
-    if (info.resolved.kind == SampleTime::Kind::kConstant) continue;
-    const Block& block = *cd_.flat.blocks[b].block;
-    const bool own = UpdateModesOf(b, block);
+    const bool own = call.modes && UpdateModesOf(call.index, *call.block);
     changed = changed || own;
-    if (!(own || recompute || info.rate_index >= 0)) continue;
-    block.CalcOutputs(contexts_[b]);
+    if (!(own || recompute || call.discrete)) continue;
+    call.block->CalcOutputs(*call.ctx);
     recompute = true;
   }
   run_.major = false;
@@ -253,8 +278,7 @@ void Evaluator::UpdateDiscrete() {
 
 void Evaluator::CompleteMajorStep() {
   run_.major = true;
-  for (size_t b = 0; b < contexts_.size(); ++b)
-    cd_.flat.blocks[b].block->CompleteMajorStep(contexts_[b]);
+  for (int b : completing_blocks_) cd_.flat.blocks[b].block->CompleteMajorStep(contexts_[b]);
   run_.major = false;
 }
 
@@ -268,9 +292,9 @@ std::vector<int> Evaluator::TakeModeChanges() {
 
 std::vector<int> Evaluator::TimeEventBlocks(double t_event, double tol) {
   std::vector<int> asking;
-  for (size_t b = 0; b < contexts_.size(); ++b) {
+  for (int b : time_event_blocks_) {
     double t = cd_.flat.blocks[b].block->NextTimeEvent(contexts_[b]);
-    if (t > run_.time && std::abs(t - t_event) <= tol) asking.push_back(static_cast<int>(b));
+    if (t > run_.time && std::abs(t - t_event) <= tol) asking.push_back(b);
   }
   return asking;
 }
@@ -290,11 +314,11 @@ double Evaluator::HistorySpacing() const {
 double Evaluator::NextTimeEvent(int* asking_block) {
   double next = kInfinity;
   int asking = -1;
-  for (size_t b = 0; b < contexts_.size(); ++b) {
+  for (int b : time_event_blocks_) {
     double t = cd_.flat.blocks[b].block->NextTimeEvent(contexts_[b]);
     if (t > run_.time && t < next) {
       next = t;
-      asking = static_cast<int>(b);
+      asking = b;
     }
   }
   if (asking_block != nullptr) *asking_block = asking;

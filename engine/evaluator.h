@@ -83,6 +83,7 @@ class Evaluator {
     int loop;
   };
   void BuildSchedule();
+  void BuildHookLists();
   std::vector<char> BlocksUpstreamOfStates() const;
   void RunMinor(const std::vector<Call>& calls);
   void EvaluateBlock(int b, bool major, bool* modes_changed);
@@ -125,6 +126,18 @@ class Evaluator {
   std::vector<Call> minor_calls_;       // every non-constant output, in order
   std::vector<Call> derivative_path_;   // the part of minor_calls_ the derivatives read
   std::vector<Call> derivative_calls_;  // CalcDerivatives of the blocks with states
+  // The blocks whose class has the optional hooks (Block::hooks()), of this run's instances.
+  // The major pass's schedule: every non-constant block (and loop) in order, with what the
+  // pass asks of it, so that a block without modes costs a test, not a call.
+  struct MajorCall {
+    const Block* block;
+    Context* ctx;
+    int index;  // the block, or the loop (block null)
+    bool modes;
+    bool discrete;
+  };
+  std::vector<MajorCall> major_calls_;
+  std::vector<int> completing_blocks_, time_event_blocks_;
   long loop_iterations_ = 0;
   bool keep_mode_changes_ = false;
   std::vector<int> mode_changes_;

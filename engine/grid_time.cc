@@ -73,14 +73,14 @@ DecimalGrid::DecimalGrid(double start, double interval) : start_(start), interva
     return;
   exponent_ = std::min(es, ei);
   decimal_ = Scale(&start_digits_, es - exponent_) && Scale(&interval_digits_, ei - exponent_);
+  if (decimal_ && interval_digits_ > 0)
+    max_index_ = (kMax - (start_digits_ < 0 ? -start_digits_ : start_digits_)) / interval_digits_;
 }
 
 double DecimalGrid::Time(long i) const {
   const double binary = start_ + static_cast<double>(i) * interval_;
   if (!decimal_ || i < 0 || interval_digits_ <= 0) return binary;
-  if (static_cast<__int128>(i) >
-      (kMax - (start_digits_ < 0 ? -start_digits_ : start_digits_)) / interval_digits_)
-    return binary;
+  if (static_cast<__int128>(i) > max_index_) return binary;
   const __int128 digits = start_digits_ + static_cast<__int128>(i) * interval_digits_;
   // Clinger's fast path: digits and the power of ten both exact in a double, so one IEEE
   // multiplication or division is the correctly rounded decimal, as from_chars would give

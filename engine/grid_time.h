@@ -22,6 +22,9 @@ class DecimalGrid {
   bool decimal_ = false;
   __int128 start_digits_ = 0, interval_digits_ = 0;  // value = digits * 10^exponent_
   int exponent_ = 0;
+  // The largest index whose decimal digits fit in 127 bits: divided once, here, not per point
+  // (a 128-bit division is a library call of ~80 instructions).
+  __int128 max_index_ = -1;
 };
 
 }  // namespace wiresim

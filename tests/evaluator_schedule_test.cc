@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "blocks/kit.h"
 #include "engine/compiler.h"
 #include "engine/evaluator.h"
 #include "tests/test_util.h"
@@ -95,6 +96,61 @@ TEST(EvaluatorSchedule, MajorPassRecomputesWhatFollowsAModeChange) {
   EXPECT_EQ(ev.output(g, 0)[0], -2.0) << "the Gain after the Sign follows its new mode";
   EXPECT_FALSE(ev.CalcOutputsMajor());
   EXPECT_EQ(ev.output(g, 0)[0], -2.0);
+}
+
+// The optional hooks (Block::hooks()): kit::Describe<B> finds at compile time which of them B
+// or a class between B and Block overrides; the evaluator calls only those.
+struct NoHooks : Block {
+  void CalcOutputs(Context&) const override {}
+};
+struct Modal : Block {
+  void CalcOutputs(Context&) const override {}
+  bool UpdateModes(Context&) const override { return false; }
+};
+struct ModalChild : Modal {};  // inherits Modal's override
+struct Completing : Block {
+  void CalcOutputs(Context&) const override {}
+  void CompleteMajorStep(Context&) const override {}
+  double NextTimeEvent(const Context&) const override { return kInfinity; }
+};
+
+TEST(EvaluatorSchedule, DescribeFindsTheHooksAClassOverrides) {
+  EXPECT_EQ(kit::OverriddenHooks<NoHooks>(), 0u);
+  EXPECT_EQ(kit::OverriddenHooks<Modal>(), unsigned{Block::kUpdateModesHook});
+  EXPECT_EQ(kit::OverriddenHooks<ModalChild>(), unsigned{Block::kUpdateModesHook});
+  EXPECT_EQ(kit::OverriddenHooks<Completing>(),
+            unsigned{Block::kCompleteMajorStepHook | Block::kNextTimeEventHook});
+  EXPECT_EQ(NoHooks().hooks(), unsigned{Block::kAllHooks});  // made without Describe: all
+}
+
+// A registered block keeps the mask of its class: Sum has no hooks, Step modes and a time
+// event, and the run still lands on the Step's edge and switches its mode there.
+const char kStepIntoIntegrator[] = R"(wiresim: 1
+simulation: {stop_time: 2}
+blocks:
+  step: {type: Step, time: 0.5}
+  sum: {type: Sum, signs: "+"}
+  integ: {type: Integrator}
+connections:
+  - step -> sum.in1
+  - sum -> integ
+)";
+
+TEST(EvaluatorSchedule, RegisteredBlocksCarryTheirHooks) {
+  auto cd = Compile(kStepIntoIntegrator);
+  const Block& sum = *cd->flat.blocks[BlockIndex(*cd, "sum")].block;
+  const Block& step = *cd->flat.blocks[BlockIndex(*cd, "step")].block;
+  EXPECT_EQ(sum.hooks(), 0u);
+  EXPECT_EQ(step.hooks(), unsigned{Block::kUpdateModesHook | Block::kNextTimeEventHook});
+  Evaluator ev(*cd);
+  std::vector<double> x(cd->num_states, 0.0);
+  ev.Start(0, x);
+  int asking = -1;
+  EXPECT_EQ(ev.NextTimeEvent(&asking), 0.5);
+  EXPECT_EQ(asking, BlockIndex(*cd, "step"));
+  ev.run().time = 0.5;
+  EXPECT_TRUE(ev.CalcOutputsMajor());  // the Step's mode switches at its edge
+  EXPECT_EQ(ev.output(BlockIndex(*cd, "sum"), 0)[0], 1.0);
 }
 
 }  // namespace
