@@ -673,6 +673,8 @@ class Pid : public Block {
   void Setup() override {
     DeclareContinuousStates(2, {"integrator", "filter"});
     if (locate_) DeclareZeroCrossings(3);
+    // Without limits there is no mode: the engine need not call UpdateModes.
+    if (!limited_) SetHooks(hooks() & ~kUpdateModesHook);
   }
 
   void Start(Context& ctx) const override {

@@ -266,7 +266,7 @@ class Block {
   };
   unsigned hooks() const { return hooks_; }
   bool has_hook(Hook h) const { return (hooks_ & h) != 0; }
-  void SetHooks(unsigned hooks) { hooks_ = hooks; }  // block factories (kit::Describe) only
+  void SetHooks(unsigned hooks) { hooks_ = hooks; }  // kit::Describe, and Setup() to drop one
 
  protected:
   // ---- declarations, in the constructor (ports, sample time) or Setup (states, ZC) ----

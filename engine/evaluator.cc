@@ -94,6 +94,9 @@ void Evaluator::BuildHookLists() {
     major_calls_.push_back(
         {block, &contexts_[b], b, block->has_hook(Block::kUpdateModesHook), info.rate_index >= 0});
   }
+  modes_alone_ = cd_.loops.empty() && discrete_blocks_.empty() && completing_blocks_.empty();
+  for (const MajorCall& call : major_calls_)
+    if (call.modes && !call.block->inputs().empty()) modes_alone_ = false;
 }
 
 // Blocks whose outputs the derivatives may read, directly or through other blocks: every
@@ -230,6 +233,28 @@ bool Evaluator::CalcOutputsMajor() {
   }
   run_.major = false;
   return changed;
+}
+
+bool Evaluator::UpdateModesMajor() {
+  if (!modes_alone_ || run_.event) return CalcOutputsMajor();
+  run_.major = true;
+  size_t first = major_calls_.size();  // the first block whose mode changed
+  for (size_t k = 0; k < major_calls_.size(); ++k) {
+    const MajorCall& call = major_calls_[k];
+    if (call.modes && UpdateModesOf(call.index, *call.block) && first == major_calls_.size())
+      first = k;
+  }
+  if (first == major_calls_.size() && !run_.stop_requested) {
+    run_.major = false;
+    return false;
+  }
+  // What CalcOutputsMajor gives: every output here, in major mode from the first change on.
+  CalcOutputs();
+  run_.major = true;
+  for (size_t k = first; k < major_calls_.size(); ++k)
+    major_calls_[k].block->CalcOutputs(*major_calls_[k].ctx);
+  run_.major = false;
+  return first < major_calls_.size();
 }
 
 void Evaluator::CalcDerivatives(double* xdot) {

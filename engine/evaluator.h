@@ -38,6 +38,11 @@ class Evaluator {
   // A major evaluation: each block's modes follow its inputs just before its outputs are
   // computed. Returns true when any mode changed.
   bool CalcOutputsMajor();
+  // The same at a point whose outputs nothing reads afterwards unless a mode changes (a step's
+  // end with no grid point): when no modal block reads an input (and there is no loop, no
+  // discrete block, no block completing the step), the modes are updated alone, and the
+  // outputs are computed only if one changed or a block asked to stop.
+  bool UpdateModesMajor();
   // After CalcOutputs: derivatives of every block with states into `xdot`.
   void CalcDerivatives(double* xdot);
   // After CalcOutputs: every zero-crossing function into `g`.
@@ -137,6 +142,7 @@ class Evaluator {
     bool discrete;
   };
   std::vector<MajorCall> major_calls_;
+  bool modes_alone_ = false;  // UpdateModesMajor may update the modes without the outputs
   std::vector<int> completing_blocks_, time_event_blocks_;
   long loop_iterations_ = 0;
   bool keep_mode_changes_ = false;

@@ -472,7 +472,9 @@ class Simulator::Impl {
   bool ProcessStep(double t) {
     ev_.run().time = t;
     ev_.run().x = x_.data();
-    bool changed = ev_.CalcOutputsMajor();
+    // A grid point at t reads the outputs; otherwise they are needed only where a mode changed.
+    const bool grid_point = grid_.Left() && std::abs(grid_.NextTime() - t) <= TimeTolerance(t);
+    bool changed = grid_point ? ev_.CalcOutputsMajor() : ev_.UpdateModesMajor();
     LogModeChanges(t);
     RecordAt(t);
     ev_.CompleteMajorStep();

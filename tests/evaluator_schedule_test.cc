@@ -153,5 +153,24 @@ TEST(EvaluatorSchedule, RegisteredBlocksCarryTheirHooks) {
   EXPECT_EQ(ev.output(BlockIndex(*cd, "sum"), 0)[0], 1.0);
 }
 
+// At a step's end without a grid point, modes that read no input (the Step's) are updated
+// alone; where one changes, the outputs that follow are computed as a full major pass would.
+TEST(EvaluatorSchedule, ModesAloneUpdateWithoutOutputsUntilOneChanges) {
+  auto cd = Compile(kStepIntoIntegrator);
+  Evaluator ev(*cd);
+  std::vector<double> x(cd->num_states, 0.0);
+  ev.Start(0, x);
+  const int sum = BlockIndex(*cd, "sum");
+  ev.run().time = 0.25;
+  EXPECT_FALSE(ev.UpdateModesMajor());
+  EXPECT_EQ(ev.output(sum, 0)[0], 0.0);
+  ev.run().time = 0.5;
+  EXPECT_TRUE(ev.UpdateModesMajor());
+  EXPECT_EQ(ev.output(sum, 0)[0], 1.0);
+  ev.run().time = 0.75;
+  EXPECT_FALSE(ev.UpdateModesMajor());
+  EXPECT_EQ(ev.output(sum, 0)[0], 1.0);
+}
+
 }  // namespace
 }  // namespace wiresim
