@@ -10,11 +10,15 @@
   bench/chain_diagram.py loops N    N/2 independent two-lag feedback loops, their blocks
                                     declared in a scrambled (seeded) order: 4 nonzeros per loop
                                     scattered over the whole matrix (no band)
+  bench/chain_diagram.py selffed N  N/2 stages of a Sum and an Integrator, each Sum reading the
+                                    stage before and its own Integrator back (x' = u - x): the
+                                    feedback at every stage leaves strict width propagation
+                                    stuck (the width solver's worst case, README "Compiling")
 
   options: [SOLVER [LINEAR_SOLVER]] positionally, or --solver, --linear-solver, --stop-time T
   (default 1), --step H (rk4/euler, default 0.01), --seed S (loops, default 1)
 
-The gain chain measures compiling (bench/compile_bench.sh) and the cost per block per
+The gain chain measures compiling (bench/compile_bench.py) and the cost per block per
 evaluation; lag, ring and loops have N states and sparse Jacobians of different shapes, for the
 dense, band and sparse linear solvers against rk4 (README, "Large models").
 """
@@ -67,9 +71,21 @@ def loops(n, seed):
     return blocks + body, wires
 
 
+def selffed(n):
+    """N/2 stages u -> e = u - x -> x' = e, each stage's x the next one's u."""
+    blocks, wires = ["  src: {type: Step, time: 0}"], []
+    stages = max(1, n // 2)
+    wires.append("  - src -> e0.in1")
+    for k in range(stages):
+        blocks += [f'  e{k}: {{type: Sum, signs: "+-"}}', f"  x{k}: {{type: Integrator}}"]
+        after = f"e{k + 1}.in1" if k + 1 < stages else "scope.in1"
+        wires += [f"  - e{k} -> x{k}", f"  - x{k} -> e{k}.in2, {after}"]
+    return blocks, wires
+
+
 def main(argv):
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
-    p.add_argument("kind", choices=["gain", "lag", "ring", "loops"])
+    p.add_argument("kind", choices=["gain", "lag", "ring", "loops", "selffed"])
     p.add_argument("n", type=int)
     p.add_argument("solver_pos", nargs="?", metavar="SOLVER")
     p.add_argument("linear_pos", nargs="?", metavar="LINEAR_SOLVER")
@@ -85,6 +101,8 @@ def main(argv):
     args.linear_solver = args.linear_solver or args.linear_pos
     if args.kind == "loops":
         blocks, wires = loops(args.n, args.seed)
+    elif args.kind == "selffed":
+        blocks, wires = selffed(args.n)
     else:
         blocks, wires = chain(args.kind, args.n)
     out = ["wiresim: 1", f"name: {args.kind}_{args.n}", settings(args), "blocks:"]

@@ -2,11 +2,12 @@
 #include "engine/compiler.h"
 
 #include <algorithm>
-#include <deque>
 #include <functional>
 #include <map>
 #include <queue>
 #include <set>
+
+#include "engine/compiler_widths.h"
 
 namespace wiresim {
 
@@ -27,11 +28,6 @@ std::vector<std::string> CompiledDiagram::StateNames() const {
 }
 
 namespace {
-
-std::string PortName(const FlatDiagram& d, int block, int port, bool output) {
-  const Block& b = *d.blocks[block].block;
-  return d.blocks[block].name + "." + (output ? b.outputs()[port].name : b.inputs()[port].name);
-}
 
 // ---- wiring checks ----
 
@@ -83,231 +79,6 @@ void CheckUnconnected(FlatDiagram& d, const std::vector<std::vector<int>>& feed,
     }
   }
 }
-
-// ---- widths ----
-
-// A block that finds its port widths inconsistent names one end; the conflict has two. Name
-// the wires that brought the widths in ('K.out' (width 3) -> 'x.in') and the widths the block
-// holds on its other ports, located at the first such wire.
-DiagramError BlockWidthConflict(const FlatDiagram& d, const std::vector<std::vector<int>>& feed,
-                                const std::vector<std::vector<int>>& out_w, size_t b,
-                                const std::string& what) {
-  const FlatBlock& fb = d.blocks[b];
-  std::string wires, own;
-  SourceLoc loc = fb.loc;
-  for (size_t i = 0; i < feed[b].size(); ++i) {
-    int e = feed[b][i];
-    if (e < 0) continue;
-    const FlatEdge& edge = d.edges[e];
-    const int width = out_w[edge.src_block][edge.src_port];
-    if (width == kInheritedWidth) continue;
-    if (wires.empty()) loc = edge.loc;
-    wires += std::string(wires.empty() ? "" : ", ") + "'" +
-             PortName(d, edge.src_block, edge.src_port, true) + "' (width " +
-             std::to_string(width) + ") -> '" + PortName(d, b, i, false) + "' at line " +
-             std::to_string(edge.loc.line);
-  }
-  for (size_t j = 0; j < out_w[b].size(); ++j)
-    if (out_w[b][j] != kInheritedWidth)
-      own += std::string(own.empty() ? "" : ", ") + "'" + PortName(d, b, j, true) + "' has width " +
-             std::to_string(out_w[b][j]);
-  std::string message = "width conflict at block '" + fb.name + "' (" + fb.type + "): " + what;
-  if (!wires.empty()) message += "; fed by " + wires;
-  if (!own.empty()) message += "; " + own;
-  return DiagramError(loc, message);
-}
-
-// The widths of every port while they are propagated, with the conflicts found so far: each
-// conflict is reported once and its block (or wire) left alone after it, so that one conflict
-// is one error and the independent others in the diagram are still found.
-class WidthSolver {
- public:
-  WidthSolver(FlatDiagram& d, const std::vector<std::vector<int>>& feed, ErrorCollector* errors)
-      : d_(d), feed_(feed), errors_(errors), n_(d.blocks.size()), conflicted_(n_, 0) {
-    in_w_.resize(n_);
-    out_w_.resize(n_);
-    edges_of_.resize(n_);
-    for (size_t b = 0; b < n_; ++b) {
-      for (const InputPort& p : d.blocks[b].block->inputs()) in_w_[b].push_back(p.width);
-      for (const OutputPort& p : d.blocks[b].block->outputs()) out_w_[b].push_back(p.width);
-    }
-    for (size_t k = 0; k < d.edges.size(); ++k) {
-      edges_of_[d.edges[k].src_block].push_back(static_cast<int>(k));
-      edges_of_[d.edges[k].dst_block].push_back(static_cast<int>(k));
-    }
-  }
-
-  // Strict propagation until nothing moves, then one bolder pass, then strict again.
-  void Solve() {
-    for (int guard = 0; guard < 100000; ++guard) {
-      Settle();
-      if (AllKnown()) break;
-      if (BlockPass(WidthContext::Stage::kPartial) || EdgePass()) continue;
-      if (BlockPass(WidthContext::Stage::kDefault) || EdgePass()) continue;
-      break;
-    }
-    EdgePass();                     // a final consistency check of every wire
-    if (!errors_->empty()) return;  // an unresolved width next to a conflict says nothing new
-    CheckResolved();
-    Store();
-  }
-
- private:
-  // One wire: a width known at one end goes to the other. Returns the block whose width it
-  // set, or -1.
-  int SyncEdge(const FlatEdge& e) {
-    int& a = out_w_[e.src_block][e.src_port];
-    int& w = in_w_[e.dst_block][e.dst_port];
-    if (a != kInheritedWidth && w == kInheritedWidth) {
-      w = a;
-      return e.dst_block;
-    }
-    if (w != kInheritedWidth && a == kInheritedWidth) {
-      a = w;
-      return e.src_block;
-    }
-    return -1;
-  }
-
-  void Mismatch(size_t k) {
-    if (!mismatched_edges_.insert(k).second) return;
-    const FlatEdge& e = d_.edges[k];
-    errors_->Add(
-        DiagramError(e.loc, "width mismatch: '" + PortName(d_, e.src_block, e.src_port, true) +
-                                "' has width " + std::to_string(out_w_[e.src_block][e.src_port]) +
-                                " but '" + PortName(d_, e.dst_block, e.dst_port, false) +
-                                "' takes " + std::to_string(in_w_[e.dst_block][e.dst_port])));
-  }
-
-  bool EdgePass() {
-    bool changed = false;
-    for (size_t k = 0; k < d_.edges.size(); ++k) {
-      const FlatEdge& e = d_.edges[k];
-      if (SyncEdge(e) >= 0)
-        changed = true;
-      else if (out_w_[e.src_block][e.src_port] != in_w_[e.dst_block][e.dst_port])
-        Mismatch(k);
-    }
-    return changed;
-  }
-
-  // Lets block b infer widths; a conflict is collected and the block left out from then on.
-  bool Infer(size_t b, WidthContext::Stage stage) {
-    if (conflicted_[b]) return false;
-    WidthContext ctx(&in_w_[b], &out_w_[b], stage);
-    try {
-      d_.blocks[b].block->PropagateWidths(ctx);
-    } catch (const WidthError& e) {
-      conflicted_[b] = 1;
-      errors_->Add(BlockWidthConflict(d_, feed_, out_w_, b, e.what()));
-      return false;
-    }
-    return ctx.changed();
-  }
-
-  bool BlockPass(WidthContext::Stage stage) {
-    bool changed = false;
-    for (size_t b = 0; b < n_; ++b) {
-      if (stage == WidthContext::Stage::kDefault) {
-        // Unconnected inputs with a default read a scalar unless told otherwise.
-        for (size_t i = 0; i < in_w_[b].size(); ++i)
-          if (feed_[b][i] < 0 && in_w_[b][i] == kInheritedWidth) {
-            in_w_[b][i] = 1;
-            changed = true;
-          }
-      }
-      changed = Infer(b, stage) || changed;
-    }
-    return changed;
-  }
-
-  bool AllKnown() const {
-    for (size_t b = 0; b < n_; ++b) {
-      for (int w : in_w_[b])
-        if (w == kInheritedWidth) return false;
-      for (int w : out_w_[b])
-        if (w == kInheritedWidth) return false;
-    }
-    return true;
-  }
-
-  // Strict propagation to a fixed point with a worklist: a block is revisited only when a wire
-  // changed one of its widths. (Whole passes until nothing moved took one pass per block of a
-  // chain whose wires are listed backwards: minutes for 100,000 blocks, and a wrong "cannot
-  // resolve" past the pass limit.)
-  void Settle() {
-    std::deque<int> work;
-    std::vector<char> queued(n_, 1);
-    for (size_t b = 0; b < n_; ++b) work.push_back(static_cast<int>(b));
-    while (!work.empty()) {
-      int b = work.front();
-      work.pop_front();
-      queued[b] = 0;
-      Infer(b, WidthContext::Stage::kStrict);
-      for (int k : edges_of_[b]) {
-        const FlatEdge& e = d_.edges[k];
-        int other = SyncEdge(e);
-        if (other < 0) {
-          if (out_w_[e.src_block][e.src_port] != in_w_[e.dst_block][e.dst_port]) Mismatch(k);
-          continue;
-        }
-        if (!queued[other]) {
-          queued[other] = 1;
-          work.push_back(other);
-        }
-      }
-    }
-  }
-
-  void CheckResolved() const {
-    for (size_t b = 0; b < n_; ++b) {
-      for (size_t j = 0; j < out_w_[b].size(); ++j) {
-        if (out_w_[b][j] != kInheritedWidth) continue;
-        std::string to;
-        for (const FlatEdge& e : d_.edges)
-          if (e.src_block == static_cast<int>(b) && e.src_port == static_cast<int>(j))
-            to = " -> '" + PortName(d_, e.dst_block, e.dst_port, false) + "'";
-        throw DiagramError(d_.blocks[b].loc, "cannot resolve the width of '" +
-                                                 PortName(d_, b, j, true) + "'" + to +
-                                                 ": nothing connected to it fixes a width");
-      }
-      for (size_t i = 0; i < in_w_[b].size(); ++i) {
-        if (in_w_[b][i] != kInheritedWidth) continue;
-        throw DiagramError(d_.blocks[b].loc,
-                           "cannot resolve the width of '" + PortName(d_, b, i, false) + "'");
-      }
-    }
-  }
-
-  // Checks the range of every width and writes it into the block's ports.
-  void Store() {
-    for (size_t b = 0; b < n_; ++b) {
-      for (size_t i = 0; i < in_w_[b].size(); ++i) {
-        if (in_w_[b][i] < 1 || in_w_[b][i] > 100000000)
-          throw DiagramError(d_.blocks[b].loc, "input '" + PortName(d_, b, i, false) +
-                                                   "' has width " + std::to_string(in_w_[b][i]) +
-                                                   " (widths go from 1 to 1e8)");
-        d_.blocks[b].block->mutable_inputs()[i].width = in_w_[b][i];
-      }
-      for (size_t j = 0; j < out_w_[b].size(); ++j) {
-        if (out_w_[b][j] < 1 || out_w_[b][j] > 100000000)
-          throw DiagramError(d_.blocks[b].loc, "output '" + PortName(d_, b, j, true) +
-                                                   "' has width " + std::to_string(out_w_[b][j]) +
-                                                   " (widths go from 1 to 1e8)");
-        d_.blocks[b].block->mutable_outputs()[j].width = out_w_[b][j];
-      }
-    }
-  }
-
-  FlatDiagram& d_;
-  const std::vector<std::vector<int>>& feed_;
-  ErrorCollector* errors_;
-  const size_t n_;
-  std::vector<std::vector<int>> in_w_, out_w_;
-  std::vector<std::vector<int>> edges_of_;  // per block, the wires at either end
-  std::vector<char> conflicted_;
-  std::set<size_t> mismatched_edges_;
-};
 
 // ---- ordering ----
 
@@ -572,7 +343,7 @@ void ResolveSampleTimes(CompiledDiagram& cd, const std::vector<std::vector<int>>
 
 }  // namespace
 
-std::unique_ptr<CompiledDiagram> CompileFlat(FlatDiagram flat) {
+std::unique_ptr<CompiledDiagram> CompileFlat(FlatDiagram flat, CompileStats* stats) {
   auto cd = std::make_unique<CompiledDiagram>();
   cd->flat = std::move(flat);
   FlatDiagram& d = cd->flat;
@@ -584,7 +355,8 @@ std::unique_ptr<CompiledDiagram> CompileFlat(FlatDiagram flat) {
     feed = FeedingEdges(d, &errors);
     CheckUnconnected(d, feed, &errors);
     errors.ThrowIfAny();
-    WidthSolver(d, feed, &errors).Solve();
+    const WidthSolveStats widths = SolveWidths(d, feed, &errors);
+    if (stats != nullptr) stats->widths = widths;
     errors.ThrowIfAny();
   } catch (const DiagramErrors&) {
     throw;

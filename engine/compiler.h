@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "engine/compiled_diagram.h"
+#include "engine/compiler_widths.h"
 #include "engine/yaml_tree.h"
 
 namespace wiresim {
@@ -57,8 +58,13 @@ class StructuralChange : public std::runtime_error {
 std::unique_ptr<CompiledDiagram> CompileDiagramFile(const std::string& path,
                                                     const CompileOptions& options = {});
 
+// What compiling did, counted for tests (engine/compiler_widths.h).
+struct CompileStats {
+  WidthSolveStats widths;
+};
+
 // Steps, exposed for tests and tools.
 FlatDiagram FlattenDiagram(const std::string& path, const CompileOptions& options);
-std::unique_ptr<CompiledDiagram> CompileFlat(FlatDiagram flat);
+std::unique_ptr<CompiledDiagram> CompileFlat(FlatDiagram flat, CompileStats* stats = nullptr);
 
 }  // namespace wiresim
