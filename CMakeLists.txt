@@ -336,6 +336,9 @@ if(WIRESIM_BUILD_BENCH)
   # Compile time, memory and evaluation cost per block from 100 to 100,000 blocks.
   add_executable(scale_bench bench/scale_bench.cc)
   target_link_libraries(scale_bench PRIVATE wiresim_blocks wiresim_engine)
+  # Loading + compiling one diagram file alone (bench/compile_bench.py runs two builds of it).
+  add_executable(compile_bench bench/compile_bench.cc)
+  target_link_libraries(compile_bench PRIVATE wiresim_blocks wiresim_engine)
 endif()
 
 if(WIRESIM_FUZZ)
