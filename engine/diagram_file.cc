@@ -84,6 +84,7 @@ DiagramFile Build(YNode root, const std::string& path) {
   const YNode* blocks = r.Find("blocks");
   if (blocks == nullptr) throw DiagramError(r.loc(), "missing 'blocks' (a diagram needs blocks)");
   RequireMapping(*blocks, "'blocks'");
+  file.blocks.reserve(blocks->size());
   for (size_t i = 0; i < blocks->size(); ++i) {
     const YNode& key = blocks->keys()[i];
     const YNode& entry = blocks->items()[i];

@@ -109,6 +109,13 @@ YNode ParsedDefault(const ParamSpec& spec) {
   return it->second;
 }
 
+// Room for `more` elements in `v`, growing it geometrically (many small subsystem files each
+// reserving exactly would copy the vector once per file).
+template <typename T>
+void Reserve(std::vector<T>& v, size_t more) {
+  if (v.capacity() < v.size() + more) v.reserve(std::max(v.size() + more, 2 * v.capacity()));
+}
+
 std::string Trim(const std::string& s) {
   size_t b = s.find_first_not_of(" \t");
   size_t e = s.find_last_not_of(" \t");
@@ -144,6 +151,10 @@ class Flattener {
       for (const std::string& name : ws.names()) out_->parameters.push_back({name, *ws.Find(name)});
     }
 
+    // Room for the file's blocks and wires at once: grown by doubling, a 100,000-block file's
+    // vectors held up to three times their size while their elements moved.
+    Reserve(out_->blocks, file.blocks.size());
+    Reserve(out_->edges, file.connections.size());
     std::map<std::string, LocalEntity> local;
     FilePorts ports;
     for (const BlockEntry& entry : file.blocks) {

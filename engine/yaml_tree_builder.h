@@ -69,8 +69,9 @@ class TreeBuilder {
     YNode node;
     std::string anchor;
     std::optional<YNode> pending_key;  // mappings: a key waiting for its value
-    // Mappings: the line of each key so far. YNode::FindKey is a linear scan, which made the
-    // duplicate check quadratic (minutes for a file of 100,000 blocks).
+    // Mappings of more than kScannedKeys keys: the line of each key so far. YNode::FindKey is a
+    // linear scan, which made the duplicate check quadratic (minutes for a file of 100,000
+    // blocks); a map for every mapping cost more than the rest of a small block's node.
     std::unordered_map<std::string, int> key_lines = {};
     // Sequences whose items so far are all plain scalars: those items, compactly.
     std::shared_ptr<ScalarList> compact = nullptr;
@@ -154,17 +155,31 @@ class TreeBuilder {
       if (node.scalar() == "<<" && !node.quoted())
         throw DiagramError(node.loc(),
                            "merge keys ('<<') are not supported: write the keys out in full");
-      auto [first, is_new] = top.key_lines.emplace(node.scalar(), node.line());
-      if (!is_new) {
+      if (const int first = FirstLineOfKey(top, node); first > 0) {
         throw DiagramError(node.loc(), "duplicate key '" + Excerpt(node.scalar()) +
-                                           "' (first defined at line " +
-                                           std::to_string(first->second) + ")");
+                                           "' (first defined at line " + std::to_string(first) +
+                                           ")");
       }
       top.pending_key = std::move(node);
       return;
     }
     top.node.Insert(std::move(*top.pending_key), std::move(node));
     top.pending_key.reset();
+  }
+
+  // The line where the mapping `open` already has `key`, or 0 (and `key` is noted).
+  static int FirstLineOfKey(Open& open, const YNode& key) {
+    constexpr size_t kScannedKeys = 8;
+    const std::vector<YNode>& keys = open.node.keys();
+    if (keys.size() < kScannedKeys) {
+      for (const YNode& k : keys)
+        if (k.scalar() == key.scalar()) return k.line();
+      return 0;
+    }
+    if (open.key_lines.empty())
+      for (const YNode& k : keys) open.key_lines.emplace(k.scalar(), k.line());
+    auto [first, is_new] = open.key_lines.emplace(key.scalar(), key.line());
+    return is_new ? 0 : first->second;
   }
 
   const std::string* file_;
