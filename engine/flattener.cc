@@ -657,23 +657,25 @@ class Flattener {
   std::pair<int, int> Resolve(const Endpoint& e, const std::map<std::string, LocalEntity>& local,
                               const std::string& prefix, bool is_source) {
     const LocalEntity& entity = FindEntity(e, local, prefix);
+    // The port's names are gathered only for the message: a copy of them per wire was a
+    // tenth of flattening a 100,000-block chain.
     std::vector<std::string> names;
     if (entity.leaf >= 0) {
       const Block& b = *out_->blocks[entity.leaf].block;
-      if (is_source) {
-        for (const OutputPort& p : b.outputs()) names.push_back(p.name);
-      } else {
-        for (const InputPort& p : b.inputs()) names.push_back(p.name);
-      }
-      if (e.port.empty() && names.size() == 1) return {entity.leaf, 0};
-      for (size_t k = 0; k < names.size(); ++k)
-        if (!e.port.empty() && names[k] == e.port) return {entity.leaf, static_cast<int>(k)};
+      const size_t count = is_source ? b.outputs().size() : b.inputs().size();
+      auto name = [&](size_t k) -> const std::string& {
+        return is_source ? b.outputs()[k].name : b.inputs()[k].name;
+      };
+      if (e.port.empty() && count == 1) return {entity.leaf, 0};
+      for (size_t k = 0; k < count; ++k)
+        if (!e.port.empty() && name(k) == e.port) return {entity.leaf, static_cast<int>(k)};
+      for (size_t k = 0; k < count; ++k) names.push_back(name(k));
     } else {
       const auto& ports = is_source ? entity.ports.outputs : entity.ports.inputs;
-      for (const auto& [name, idx] : ports) names.push_back(name);
-      if (e.port.empty() && names.size() == 1) return {ports[0].second, 0};
+      if (e.port.empty() && ports.size() == 1) return {ports[0].second, 0};
       for (const auto& [name, idx] : ports)
         if (name == e.port) return {idx, 0};
+      for (const auto& [name, idx] : ports) names.push_back(name);
     }
     return PortError(e, entity, names, is_source, prefix);
   }
