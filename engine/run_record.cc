@@ -8,6 +8,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "engine/run_record_text.h"
 #include "engine/sha256.h"
 #include "engine/value.h"
 
@@ -76,16 +77,22 @@ void EmitStatistics(YAML::Emitter& out, const SimulationStats& st) {
 
 const char* WiresimVersion() { return WIRESIM_VERSION; }
 
-std::string RunRecordYaml(const RunRecord& r) {
+const char* RunStatusWord(int exit_status) {
+  return exit_status == 0 ? "completed" : exit_status > 128 ? "interrupted" : "failed";
+}
+
+namespace internal {
+
+std::string EmitRunRecord(const RunRecord& r, const FileDigests& files) {
   const FlatDiagram& flat = r.diagram->flat;
   YAML::Emitter out;
   out << YAML::BeginMap;
   out << YAML::Key << "wiresim" << YAML::Value << WiresimVersion();
   out << YAML::Key << "diagram" << YAML::Value << flat.path;
   out << YAML::Key << "files" << YAML::Value << YAML::BeginSeq;
-  for (const std::string& f : flat.files_read)
-    out << YAML::BeginMap << YAML::Key << "path" << YAML::Value << f << YAML::Key << "sha256"
-        << YAML::Value << Sha256OfFile(f) << YAML::EndMap;
+  for (const auto& [path, digest] : files)
+    out << YAML::BeginMap << YAML::Key << "path" << YAML::Value << path << YAML::Key << "sha256"
+        << YAML::Value << digest << YAML::EndMap;
   out << YAML::EndSeq;
   out << YAML::Key << "set" << YAML::Value << YAML::BeginSeq;
   for (const std::string& s : r.sets) out << YAML::DoubleQuoted << s;
@@ -99,14 +106,21 @@ std::string RunRecordYaml(const RunRecord& r) {
   EmitSettings(out, r.diagram->settings());
   EmitStatistics(out, r.stats);
   // completed (0), failed (1) or interrupted (128 + the signal's number).
-  out << YAML::Key << "status" << YAML::Value
-      << (r.exit_status == 0    ? "completed"
-          : r.exit_status > 128 ? "interrupted"
-                                : "failed");
+  out << YAML::Key << "status" << YAML::Value << RunStatusWord(r.exit_status);
   out << YAML::Key << "exit_status" << YAML::Value << r.exit_status;
   if (!r.failure.empty()) out << YAML::Key << "failure" << YAML::Value << r.failure;
   out << YAML::EndMap;
   return std::string(out.c_str()) + "\n";
+}
+
+}  // namespace internal
+
+std::string RunRecordYaml(const RunRecord& r) {
+  internal::FileDigests files;
+  for (const std::string& f : r.diagram->flat.files_read) files.emplace_back(f, Sha256OfFile(f));
+  std::string text;
+  if (internal::WritePlainRunRecord(r, files, &text)) return text;
+  return internal::EmitRunRecord(r, files);
 }
 
 std::string WriteRunRecord(const std::string& dir, const RunRecord& record) {

@@ -32,5 +32,7 @@ std::string WriteRunRecord(const std::string& dir, const RunRecord& record);
 
 // wiresim's version, from CMake's project(VERSION).
 const char* WiresimVersion();
+// run.yaml's status: completed (0), failed (1) or interrupted (128 + the signal's number).
+const char* RunStatusWord(int exit_status);
 
 }  // namespace wiresim
