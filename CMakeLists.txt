@@ -141,6 +141,18 @@ if(WIRESIM_STATIC_DEPS)
     endforeach()
     set_target_properties(SUNDIALS::KLU PROPERTIES INTERFACE_LINK_LIBRARIES "${_wiresim_klu_libs}")
   endif()
+  # CVODE's static linear solvers name the shared matrix libraries as their dependencies
+  # (SUNDIALSTargets.cmake): the archives instead, so that an executable can link fully static.
+  if(SUNDIALS_DIR MATCHES "^${WIRESIM_SUNDIALS_PREFIX}")
+    foreach(solver sunlinsoldense sunlinsolband sunlinsolklu)
+      if(TARGET SUNDIALS::${solver}_static)
+        get_target_property(_wiresim_deps SUNDIALS::${solver}_static INTERFACE_LINK_LIBRARIES)
+        list(TRANSFORM _wiresim_deps REPLACE "^SUNDIALS::([a-z_]*)_shared$" "SUNDIALS::\\1_static")
+        set_target_properties(SUNDIALS::${solver}_static PROPERTIES
+                              INTERFACE_LINK_LIBRARIES "${_wiresim_deps}")
+      endif()
+    endforeach()
+  endif()
   get_target_property(_wiresim_muparser_type muparser::muparser TYPE)
   # Not under the sanitizers, whose runtimes replace parts of the C++ runtime (operator new).
   if(_wiresim_muparser_type STREQUAL "STATIC_LIBRARY" AND WIRESIM_YAML_CPP_ARCHIVE
@@ -172,11 +184,16 @@ file(GLOB WIRESIM_ANALYSIS_SOURCES CONFIGURE_DEPENDS tools/analysis/*.cc)
 add_library(wiresim_analysis STATIC ${WIRESIM_ANALYSIS_SOURCES})
 target_link_libraries(wiresim_analysis PUBLIC wiresim_engine)
 
+# The command-line tool. main.cc and sweep_mpi.cc are compiled per executable (the static
+# wiresim and wiresim-mpi below differ there); the other files once, as an object library.
 file(GLOB WIRESIM_CLI_SOURCES CONFIGURE_DEPENDS tools/cli/*.cc)
-add_executable(wiresim ${WIRESIM_CLI_SOURCES})
-target_link_libraries(wiresim PRIVATE wiresim_blocks wiresim_engine wiresim_analysis)
+set(WIRESIM_CLI_MAIN_SOURCES tools/cli/main.cc tools/cli/sweep_mpi.cc)
+list(REMOVE_ITEM WIRESIM_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/main.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/sweep_mpi.cc)
+add_library(wiresim_cli OBJECT ${WIRESIM_CLI_SOURCES})
+target_link_libraries(wiresim_cli PUBLIC wiresim_engine wiresim_analysis)
 if(TARGET CLI11::CLI11)
-  target_link_libraries(wiresim PRIVATE CLI11::CLI11)
+  target_link_libraries(wiresim_cli PUBLIC CLI11::CLI11)
 endif()
 # `wiresim report` inlines tools/cli/web/ into its page: embed.cmake compiles the files in.
 set(WIRESIM_WEB_FILES uplot/uPlot.iife.min.js uplot/uPlot.min.css report.js report.css)
@@ -188,15 +205,19 @@ add_custom_command(OUTPUT ${WIRESIM_WEB_CC}
           -DOUT=${WIRESIM_WEB_CC} -P ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/web/embed.cmake
   DEPENDS ${WIRESIM_WEB_PATHS} ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/web/embed.cmake
   COMMENT "Embedding the report's web assets" VERBATIM)
-target_sources(wiresim PRIVATE ${WIRESIM_WEB_CC})
+target_sources(wiresim_cli PRIVATE ${WIRESIM_WEB_CC})
 # `wiresim schema` writes JSON with nlohmann/json (header-only).
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(wiresim PRIVATE nlohmann_json::nlohmann_json)
-if(WIRESIM_STATIC_RUNTIME)  # every C++ library is an archive: no shared C++ runtime either
-  target_link_options(wiresim PRIVATE -static-libstdc++ -static-libgcc)
-endif()
+target_link_libraries(wiresim_cli PUBLIC nlohmann_json::nlohmann_json)
 # `wiresim --version` prints the project's version above.
-target_compile_definitions(wiresim PRIVATE WIRESIM_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(wiresim_cli PUBLIC WIRESIM_VERSION="${PROJECT_VERSION}")
+
+function(wiresim_cli_executable target)
+  add_executable(${target} ${WIRESIM_CLI_MAIN_SOURCES})
+  target_link_libraries(${target} PRIVATE wiresim_cli wiresim_blocks wiresim_engine
+                        wiresim_analysis)
+endfunction()
+
 # MPI, optional: `mpirun -n K wiresim sweep` (tools/cli/sweep_mpi.cc) when CMake finds an MPI
 # (Debian's libopenmpi-dev); without it the sweep runs on one machine (threads, --shard).
 # Not in the sanitizer builds: Debian's OpenMPI is uninstrumented and keeps allocations to the
@@ -204,19 +225,51 @@ target_compile_definitions(wiresim PRIVATE WIRESIM_VERSION="${PROJECT_VERSION}")
 if(NOT WIRESIM_SANITIZE AND NOT WIRESIM_FUZZ AND NOT WIRESIM_TSAN)
   find_package(MPI COMPONENTS C QUIET)
 endif()
-if(MPI_C_FOUND)
-  # The MPI calls live in a module next to the executable, which `wiresim sweep` loads only
-  # when a launcher started several ranks: the executable links no MPI, so that no other
-  # command loads OpenMPI and the seven libraries it brings (tools/cli/mpi/mpi_ops.h).
-  add_library(wiresim_mpi MODULE tools/cli/mpi/mpi_module.c)
-  target_include_directories(wiresim_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(wiresim_mpi PRIVATE MPI::MPI_C)
-  set_target_properties(wiresim_mpi PROPERTIES PREFIX "" OUTPUT_NAME wiresim-mpi
-                        C_VISIBILITY_PRESET hidden
-                        LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  add_dependencies(wiresim wiresim_mpi)
-  target_compile_definitions(wiresim PRIVATE WIRESIM_MPI_MODULE="wiresim-mpi.so")
-  target_link_libraries(wiresim PRIVATE ${CMAKE_DL_LIBS})
+# The MPI calls live in a module, which an executable loads only when a launcher started
+# several ranks: no executable links MPI, so that no other command loads OpenMPI and the seven
+# libraries it brings (tools/cli/mpi/mpi_ops.h).
+function(wiresim_mpi_module_for target)
+  if(NOT TARGET wiresim_mpi)
+    add_library(wiresim_mpi MODULE tools/cli/mpi/mpi_module.c)
+    target_include_directories(wiresim_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(wiresim_mpi PRIVATE MPI::MPI_C)
+    set_target_properties(wiresim_mpi PROPERTIES PREFIX "" OUTPUT_NAME wiresim-mpi
+                          C_VISIBILITY_PRESET hidden
+                          LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
+  add_dependencies(${target} wiresim_mpi)
+  target_compile_definitions(${target} PRIVATE WIRESIM_MPI_MODULE="wiresim-mpi.so")
+  target_link_libraries(${target} PRIVATE ${CMAKE_DL_LIBS})
+endfunction()
+
+# A fully static wiresim (README, "Start-up and the whole process"): no dynamic loader, no
+# libc.so or libm.so to map and relocate, 0.85x the CPU of a whole `wiresim run` linked
+# against them. Where every C++ library is an archive already and glibc's archives are
+# installed (libc6-dev); not under the sanitizers. A static executable cannot load the MPI
+# module (glibc's dlopen in a static program cannot load libmpi), so under an MPI launcher it
+# runs `wiresim-mpi` beside it, the same program linked dynamically with the module
+# (tools/cli/main.cc, tests/mpi_launch_test.cc).
+find_library(WIRESIM_LIBC_ARCHIVE NAMES libc.a)
+option(WIRESIM_STATIC_EXECUTABLE "Link the wiresim executable fully static" ON)
+if(WIRESIM_STATIC_EXECUTABLE AND WIRESIM_STATIC_RUNTIME AND WIRESIM_LIBC_ARCHIVE)
+  wiresim_cli_executable(wiresim)
+  target_link_options(wiresim PRIVATE -static)
+  if(MPI_C_FOUND)
+    wiresim_cli_executable(wiresim_mpi_executable)
+    set_target_properties(wiresim_mpi_executable PROPERTIES OUTPUT_NAME wiresim-mpi)
+    target_link_options(wiresim_mpi_executable PRIVATE -static-libstdc++ -static-libgcc)
+    wiresim_mpi_module_for(wiresim_mpi_executable)
+    target_compile_definitions(wiresim PRIVATE WIRESIM_MPI_EXECUTABLE="wiresim-mpi")
+    add_dependencies(wiresim wiresim_mpi_executable)
+  endif()
+else()
+  wiresim_cli_executable(wiresim)
+  if(WIRESIM_STATIC_RUNTIME)  # every C++ library is an archive: no shared C++ runtime either
+    target_link_options(wiresim PRIVATE -static-libstdc++ -static-libgcc)
+  endif()
+  if(MPI_C_FOUND)
+    wiresim_mpi_module_for(wiresim)
+  endif()
 endif()
 
 if(WIRESIM_BUILD_TESTS)
@@ -232,6 +285,10 @@ if(WIRESIM_BUILD_TESTS)
     WIRESIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     WIRESIM_BINARY="$<TARGET_FILE:wiresim>")
   add_dependencies(wiresim_tests wiresim)
+  if(TARGET wiresim_mpi_executable)  # tests/mpi_launch_test.cc
+    target_compile_definitions(wiresim_tests PRIVATE
+      WIRESIM_MPI_BINARY="$<TARGET_FILE:wiresim_mpi_executable>")
+  endif()
   gtest_discover_tests(wiresim_tests DISCOVERY_TIMEOUT 60)
   # The thread tests: their own binary, so that the ThreadSanitizer leg builds only this.
   file(GLOB WIRESIM_THREAD_TEST_SOURCES CONFIGURE_DEPENDS tests/threads/*_test.cc)

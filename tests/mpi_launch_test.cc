@@ -8,7 +8,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <sstream>
 
@@ -26,16 +28,74 @@ int Shell(const std::string& script) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-TEST(MpiLaunch, TheExecutableLoadsNoMpiLibrary) {
-  // What ldd prints: the dynamic loader lists every library the executable would load.
+// The libraries the dynamic loader would load for `binary`, as ldd prints them.
+std::string LoadedLibraries(const std::string& binary) {
   const std::string dir = TempDir();
-  ASSERT_EQ(
-      Shell("LD_TRACE_LOADED_OBJECTS=1 '" + std::string(WIRESIM_BINARY) + "' > '" + dir + "/libs'"),
-      0);
-  const std::string libs = ReadAll(dir + "/libs");
+  EXPECT_EQ(Shell("LD_TRACE_LOADED_OBJECTS=1 '" + binary + "' > '" + dir + "/libs'"), 0);
+  return ReadAll(dir + "/libs");
+}
+
+// Whether the ELF executable names a program interpreter (PT_INTERP): a dynamic loader.
+bool HasInterpreter(const std::string& binary) {
+  const std::string elf = ReadAll(binary);
+  EXPECT_GE(elf.size(), 64u);
+  EXPECT_EQ(elf.substr(0, 4),
+            "\x7f"
+            "ELF");
+  if (elf.size() < 64) return true;
+  uint64_t phoff;
+  uint16_t phentsize, phnum;
+  std::memcpy(&phoff, elf.data() + 32, 8);
+  std::memcpy(&phentsize, elf.data() + 54, 2);
+  std::memcpy(&phnum, elf.data() + 56, 2);
+  for (uint16_t i = 0; i < phnum; ++i) {
+    uint32_t type;
+    std::memcpy(&type, elf.data() + phoff + uint64_t{i} * phentsize, 4);
+    if (type == 3) return true;  // PT_INTERP
+  }
+  return false;
+}
+
+TEST(MpiLaunch, TheExecutableLoadsNoMpiLibrary) {
+#ifdef WIRESIM_MPI_BINARY
+  // wiresim is static: no loader, no library at all; wiresim-mpi, which it runs under a
+  // launcher, loads its MPI module only then.
+  EXPECT_FALSE(HasInterpreter(WIRESIM_BINARY));
+  EXPECT_TRUE(HasInterpreter(WIRESIM_MPI_BINARY));
+  const std::string libs = LoadedLibraries(WIRESIM_MPI_BINARY);
+#else
+  const std::string libs = LoadedLibraries(WIRESIM_BINARY);
+#endif
   EXPECT_NE(libs.find("libc.so"), std::string::npos) << libs;  // the list is real
   for (const char* mpi : {"libmpi", "libopen-rte", "libopen-pal", "libhwloc", "libcrypto"})
     EXPECT_EQ(libs.find(mpi), std::string::npos) << mpi << " in\n" << libs;
+}
+
+TEST(MpiLaunch, UnderALauncherTheStaticExecutableRunsTheMpiOneWithTheSameArguments) {
+#ifndef WIRESIM_MPI_BINARY
+  GTEST_SKIP() << "wiresim is linked dynamically and loads the MPI module itself";
+#endif
+  // A copy of wiresim beside a stand-in wiresim-mpi that records how it was started.
+  const std::string dir = TempDir();
+  std::filesystem::copy_file(WIRESIM_BINARY, dir + "/wiresim");
+  Write(dir, "wiresim-mpi", "#!/bin/sh\necho \"$0 $*\" > \"$(dirname \"$0\")/ran\"\nexit 7\n");
+  std::filesystem::permissions(dir + "/wiresim-mpi", std::filesystem::perms::owner_all);
+  for (const char* launcher : {"OMPI_COMM_WORLD_SIZE=2", "PMI_SIZE=3", "PMIX_SIZE=2"}) {
+    std::filesystem::remove(dir + "/ran");
+    EXPECT_EQ(Shell("cd '" + dir + "' && " + launcher + " ./wiresim sweep 's 1.yaml' -q -o out"), 7)
+        << launcher;
+    EXPECT_EQ(ReadAll(dir + "/ran"),
+              std::filesystem::canonical(dir).string() + "/wiresim-mpi sweep s 1.yaml -q -o out\n")
+        << launcher;
+  }
+  // One rank, or no launcher: wiresim itself (it prints its version).
+  std::filesystem::remove(dir + "/ran");
+  EXPECT_EQ(Shell("cd '" + dir + "' && OMPI_COMM_WORLD_SIZE=1 ./wiresim --version > v"), 0);
+  EXPECT_EQ(Shell("cd '" + dir + "' && ./wiresim --version >> v"), 0);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/ran"));
+  const std::string v = ReadAll(dir + "/v");
+  EXPECT_EQ(v.substr(0, 8), "wiresim ") << v;
+  EXPECT_EQ(v.substr(0, v.size() / 2), v.substr(v.size() / 2)) << v;  // the same line twice
 }
 
 TEST(MpiLaunch, SeveralRanksWithoutTheModuleAreRefused) {

@@ -1,6 +1,11 @@
 // wiresim: run block diagrams written in YAML and get every Scope's signals as CSV.
+#include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <new>
 
@@ -42,10 +47,40 @@ int Guarded(Command command) {
   }
 }
 
+#ifdef WIRESIM_MPI_EXECUTABLE
+// This wiresim is linked fully static (CMakeLists.txt), and a static program cannot load the
+// MPI module. Under a launcher that started several ranks (the variables sweep_mpi.cc reads),
+// it becomes wiresim-mpi, the same program linked dynamically, from its own directory, with
+// the same arguments and environment. Returns only when that cannot be run: then the error.
+int BecomeTheMpiExecutable(char** argv) {
+  int ranks = 1;
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* v = std::getenv(var)) {
+      ranks = std::atoi(v);
+      break;
+    }
+  if (ranks <= 1) return 0;
+  std::error_code error;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+  const std::string path = (exe.parent_path() / WIRESIM_MPI_EXECUTABLE).string();
+  if (!error) ::execv(path.c_str(), argv);
+  std::cerr << "wiresim: error: mpirun started several copies of wiresim, but its MPI "
+            << "executable " << (error ? std::string(WIRESIM_MPI_EXECUTABLE) : path)
+            << " cannot be run (" << std::strerror(error ? error.value() : errno)
+            << "); each copy would run the same work into the same directory. Rebuild "
+               "wiresim (target wiresim_mpi_executable), or run shards (--shard I/N) and "
+               "wiresim sweep-merge\n";
+  return 2;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace wiresim::cli;
+#ifdef WIRESIM_MPI_EXECUTABLE
+  if (int status = BecomeTheMpiExecutable(argv); status != 0) return status;
+#endif
   PrepareProcess();
   CLI::App app{"wiresim: a block-diagram simulation engine. Diagrams are YAML; Scopes write CSV."};
   app.footer(kFooter);
