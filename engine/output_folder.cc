@@ -24,7 +24,7 @@ std::mutex& LocksMutex() {
   static std::mutex m;
   return m;
 }
-// The locks this process holds, by canonical folder path: flock() locks belong to one open
+// The locks this process holds, by folder (CreateFolder's key): flock() locks belong to one open
 // file description, so a second open and flock of the same file by this process would fail.
 std::map<std::string, std::weak_ptr<OutputFolderLock>>& Held() {
   static std::map<std::string, std::weak_ptr<OutputFolderLock>> held;
@@ -39,12 +39,20 @@ std::string HolderPid(int fd) {
   return pid.empty() || pid.find_first_not_of("0123456789") != std::string::npos ? "" : pid;
 }
 
-void CreateFolder(const std::string& dir) {
+// Creates `dir` when missing; returns its identity (device and inode), the key under which this
+// process shares its lock: two spellings of one folder (a relative and an absolute path, a
+// symbolic link) are one key. One stat() where std::filesystem::canonical() took a readlink()
+// per component of the absolute path.
+std::string CreateFolder(const std::string& dir) {
+  struct stat st;
   std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir))
-    throw DiagramError({}, "cannot create output directory '" + dir +
-                               "': " + (ec ? ec.message() : "a file of that name exists"));
+  if (::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+    std::filesystem::create_directories(dir, ec);
+    if (ec || ::stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+      throw DiagramError({}, "cannot create output directory '" + dir +
+                                 "': " + (ec ? ec.message() : "a file of that name exists"));
+  }
+  return std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
 }
 
 }  // namespace
@@ -53,10 +61,7 @@ OutputFolderLock::OutputFolderLock(std::string dir, std::string key, int fd)
     : dir_(std::move(dir)), key_(std::move(key)), fd_(fd) {}
 
 std::shared_ptr<OutputFolderLock> OutputFolderLock::Acquire(const std::string& dir) {
-  CreateFolder(dir);
-  std::error_code ec;
-  std::string key = std::filesystem::canonical(dir, ec).string();
-  if (ec) key = dir;
+  const std::string key = CreateFolder(dir);
   std::lock_guard<std::mutex> guard(LocksMutex());
   if (auto it = Held().find(key); it != Held().end())
     if (auto held = it->second.lock()) return held;

@@ -32,7 +32,7 @@ class OutputFolderLock {
  private:
   OutputFolderLock(std::string dir, std::string key, int fd);
   std::string dir_;
-  std::string key_;  // the canonical path, for sharing within the process
+  std::string key_;  // the folder's device and inode, for sharing within the process
   int fd_;
 };
 
