@@ -2,12 +2,14 @@
 #include <unistd.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <new>
+#include <string_view>
 
 #include "engine/diagnostics.h"
 #include "tools/cli/commands.h"
@@ -74,6 +76,75 @@ int BecomeTheMpiExecutable(char** argv) {
 }
 #endif
 
+// `wiresim run` and its options, on `app` (the whole command line's, or OnlyRun's).
+CLI::App* AddRunCommand(CLI::App& app, wiresim::cli::RunArgs& args) {
+  CLI::App* run = app.add_subcommand("run", "simulate a diagram; each Scope writes DIR/<name>.csv");
+  run->add_option("diagram", args.diagram, "the diagram file")->required();
+  run->add_option("-o,--output", args.output_dir, "output directory (default out)");
+  run->add_option("--set", args.sets, "NAME=VALUE or BLOCK.PARAM=VALUE (VALUE is YAML)");
+  run->add_option("--start-time", args.start_time, "override simulation.start_time");
+  run->add_option("--stop-time", args.stop_time, "override simulation.stop_time");
+  run->add_option("--solver", args.solver, "bdf | adams | rk4 | euler");
+  run->add_option("--rel-tol", args.rel_tol, "override simulation.rel_tol");
+  run->add_option("--abs-tol", args.abs_tol, "override simulation.abs_tol");
+  run->add_option("--max-step", args.max_step,
+                  "override simulation.max_step (auto, a number, or .inf for unbounded)");
+  run->add_option("--output-interval", args.output_interval, "override simulation.output_interval");
+  run->add_flag("-q,--quiet", args.quiet, "no progress bar, no summary");
+  run->add_flag("--plot", args.plot, "then draw every Scope CSV (as wiresim plot DIR)");
+  run->add_flag(
+      "--events", args.events,
+      "also write DIR/events.csv: crossings, mode changes, resets, time events, the Stop");
+  return run;
+}
+
+// The top-level application, before its subcommands.
+void DescribeApp(CLI::App& app) {
+  app.footer(kFooter);
+  app.set_version_flag("--version", "wiresim " WIRESIM_VERSION);
+  app.require_subcommand(1);
+}
+
+// Whether the command line is `wiresim run` with nothing that could mean anything else: only
+// run's own options, no help or version flag, no `--`, no argument that names another
+// subcommand. Then an application of the run subcommand alone parses it as the whole one does:
+// CLI11 builds every subcommand's options first (0.6 M instructions, a tenth of a whole run).
+bool OnlyRun(int argc, char** argv) {
+  static constexpr std::string_view kOptions[] = {
+      "-o",       "--output",  "--set",     "--start-time", "--stop-time",
+      "--solver", "--rel-tol", "--abs-tol", "--max-step",   "--output-interval",
+      "-q",       "--quiet",   "--plot",    "--events"};
+  static constexpr std::string_view kCommands[] = {"run",         "check", "graph",  "blocks",
+                                                   "linearize",   "lqr",   "schema", "sweep",
+                                                   "sweep-merge", "plot",  "report"};
+  if (argc < 3 || std::string_view(argv[1]) != "run") return false;
+  for (int i = 2; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (std::find(std::begin(kCommands), std::end(kCommands), arg) != std::end(kCommands))
+      return false;
+    if (arg.empty() || arg[0] != '-') continue;
+    const std::string_view name = arg.substr(0, arg.find('='));
+    if (std::find(std::begin(kOptions), std::end(kOptions), name) == std::end(kOptions))
+      return false;
+  }
+  return true;
+}
+
+// `wiresim run` parsed by an application of that subcommand alone (OnlyRun); false when the
+// parse failed, and the whole application is to parse (and report) it.
+bool ParseOnlyRun(int argc, char** argv, wiresim::cli::RunArgs* args) {
+  CLI::App app{"wiresim"};
+  DescribeApp(app);
+  AddRunCommand(app, *args);
+  try {
+    app.parse(argc, argv);
+    return true;
+  } catch (const CLI::Error&) {
+    *args = wiresim::cli::RunArgs();
+    return false;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,30 +153,13 @@ int main(int argc, char** argv) {
   if (int status = BecomeTheMpiExecutable(argv); status != 0) return status;
 #endif
   PrepareProcess();
-  CLI::App app{"wiresim: a block-diagram simulation engine. Diagrams are YAML; Scopes write CSV."};
-  app.footer(kFooter);
-  app.set_version_flag("--version", "wiresim " WIRESIM_VERSION);
-  app.require_subcommand(1);
-
   RunArgs run_args;
-  CLI::App* run = app.add_subcommand("run", "simulate a diagram; each Scope writes DIR/<name>.csv");
-  run->add_option("diagram", run_args.diagram, "the diagram file")->required();
-  run->add_option("-o,--output", run_args.output_dir, "output directory (default out)");
-  run->add_option("--set", run_args.sets, "NAME=VALUE or BLOCK.PARAM=VALUE (VALUE is YAML)");
-  run->add_option("--start-time", run_args.start_time, "override simulation.start_time");
-  run->add_option("--stop-time", run_args.stop_time, "override simulation.stop_time");
-  run->add_option("--solver", run_args.solver, "bdf | adams | rk4 | euler");
-  run->add_option("--rel-tol", run_args.rel_tol, "override simulation.rel_tol");
-  run->add_option("--abs-tol", run_args.abs_tol, "override simulation.abs_tol");
-  run->add_option("--max-step", run_args.max_step,
-                  "override simulation.max_step (auto, a number, or .inf for unbounded)");
-  run->add_option("--output-interval", run_args.output_interval,
-                  "override simulation.output_interval");
-  run->add_flag("-q,--quiet", run_args.quiet, "no progress bar, no summary");
-  run->add_flag("--plot", run_args.plot, "then draw every Scope CSV (as wiresim plot DIR)");
-  run->add_flag(
-      "--events", run_args.events,
-      "also write DIR/events.csv: crossings, mode changes, resets, time events, the Stop");
+  if (OnlyRun(argc, argv) && ParseOnlyRun(argc, argv, &run_args))
+    return CheckStdout(Guarded([&] { return Run(run_args); }));
+  CLI::App app{"wiresim: a block-diagram simulation engine. Diagrams are YAML; Scopes write CSV."};
+  DescribeApp(app);
+
+  CLI::App* run = AddRunCommand(app, run_args);
 
   std::string diagram;
   std::vector<std::string> sets;
