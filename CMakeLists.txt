@@ -244,16 +244,25 @@ endfunction()
 
 # A fully static wiresim (README, "Start-up and the whole process"): no dynamic loader, no
 # libc.so or libm.so to map and relocate, 0.85x the CPU of a whole `wiresim run` linked
-# against them. Where every C++ library is an archive already and glibc's archives are
-# installed (libc6-dev); not under the sanitizers. A static executable cannot load the MPI
-# module (glibc's dlopen in a static program cannot load libmpi), so under an MPI launcher it
-# runs `wiresim-mpi` beside it, the same program linked dynamically with the module
-# (tools/cli/main.cc, tests/mpi_launch_test.cc).
-find_library(WIRESIM_LIBC_ARCHIVE NAMES libc.a)
-option(WIRESIM_STATIC_EXECUTABLE "Link the wiresim executable fully static" ON)
-if(WIRESIM_STATIC_EXECUTABLE AND WIRESIM_STATIC_RUNTIME AND WIRESIM_LIBC_ARCHIVE)
+# against them. Static-pie, not -static: the executable keeps address-space randomization, and
+# GCC gives it its unwind table's index (PT_GNU_EH_FRAME), where a -static program's first
+# exception sorted all of its 10,000 frame descriptors (29 M instructions, 20 times a
+# whole `wiresim --version`). Where every C++ library is an archive already and glibc's
+# static-pie start files are installed (libc6-dev); not under the sanitizers. A static
+# executable cannot load the MPI module (glibc's dlopen in a static program cannot load
+# libmpi), so under an MPI launcher it runs `wiresim-mpi` beside it, the same program linked
+# dynamically with the module (tools/cli/main.cc, tests/mpi_launch_test.cc).
+option(WIRESIM_STATIC_EXECUTABLE "Link the wiresim executable static-pie" ON)
+if(WIRESIM_STATIC_EXECUTABLE AND WIRESIM_STATIC_RUNTIME)
+  include(CheckCXXSourceCompiles)
+  set(CMAKE_REQUIRED_LINK_OPTIONS -static-pie)
+  check_cxx_source_compiles("#include <cstdio>\nint main() { std::puts(\"\"); }"
+                            WIRESIM_HAVE_STATIC_PIE)
+  unset(CMAKE_REQUIRED_LINK_OPTIONS)
+endif()
+if(WIRESIM_STATIC_EXECUTABLE AND WIRESIM_STATIC_RUNTIME AND WIRESIM_HAVE_STATIC_PIE)
   wiresim_cli_executable(wiresim)
-  target_link_options(wiresim PRIVATE -static)
+  target_link_options(wiresim PRIVATE -static-pie)
   if(MPI_C_FOUND)
     wiresim_cli_executable(wiresim_mpi_executable)
     set_target_properties(wiresim_mpi_executable PROPERTIES OUTPUT_NAME wiresim-mpi)

@@ -8,11 +8,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <sstream>
+#include <vector>
 
 #include "test_util.h"
 
@@ -35,25 +37,57 @@ std::string LoadedLibraries(const std::string& binary) {
   return ReadAll(dir + "/libs");
 }
 
-// Whether the ELF executable names a program interpreter (PT_INTERP): a dynamic loader.
-bool HasInterpreter(const std::string& binary) {
+// The ELF file's type (ET_EXEC 2, ET_DYN 3: position-independent) and its program headers
+// types (PT_INTERP 3: a dynamic loader; PT_GNU_EH_FRAME: the unwinder's index of its frames).
+struct ElfHeaders {
+  uint16_t type = 0;
+  std::vector<uint32_t> segments;
+  bool Has(uint32_t segment) const {
+    return std::find(segments.begin(), segments.end(), segment) != segments.end();
+  }
+};
+constexpr uint32_t kInterp = 3, kEhFrameHeader = 0x6474e550;
+
+ElfHeaders ReadElfHeaders(const std::string& binary) {
   const std::string elf = ReadAll(binary);
+  ElfHeaders h;
   EXPECT_GE(elf.size(), 64u);
   EXPECT_EQ(elf.substr(0, 4),
             "\x7f"
             "ELF");
-  if (elf.size() < 64) return true;
+  if (elf.size() < 64) return h;
   uint64_t phoff;
   uint16_t phentsize, phnum;
+  std::memcpy(&h.type, elf.data() + 16, 2);
   std::memcpy(&phoff, elf.data() + 32, 8);
   std::memcpy(&phentsize, elf.data() + 54, 2);
   std::memcpy(&phnum, elf.data() + 56, 2);
-  for (uint16_t i = 0; i < phnum; ++i) {
-    uint32_t type;
-    std::memcpy(&type, elf.data() + phoff + uint64_t{i} * phentsize, 4);
-    if (type == 3) return true;  // PT_INTERP
+  for (uint16_t i = 0; i < phnum && phoff + (i + 1u) * phentsize <= elf.size(); ++i) {
+    uint32_t segment;
+    std::memcpy(&segment, elf.data() + phoff + uint64_t{i} * phentsize, 4);
+    h.segments.push_back(segment);
   }
-  return false;
+  return h;
+}
+
+bool HasInterpreter(const std::string& binary) { return ReadElfHeaders(binary).Has(kInterp); }
+
+TEST(MpiLaunch, TheStaticExecutableKeepsRandomizationAndItsUnwindIndex) {
+#ifndef WIRESIM_MPI_BINARY
+  GTEST_SKIP() << "wiresim is linked dynamically";
+#endif
+  // -static-pie, not -static: position-independent (ASLR), and with PT_GNU_EH_FRAME, without
+  // which the first exception sorts every frame descriptor of the program (20x --version).
+  const ElfHeaders h = ReadElfHeaders(WIRESIM_BINARY);
+  EXPECT_EQ(h.type, 3);
+  EXPECT_TRUE(h.Has(kEhFrameHeader));
+  EXPECT_FALSE(h.Has(kInterp));
+  // An error, thrown and caught, is still reported.
+  const std::string dir = TempDir();
+  EXPECT_EQ(Shell("'" + std::string(WIRESIM_BINARY) + "' check '" + dir + "/none.yaml' 2> '" + dir +
+                  "/err'"),
+            2);
+  EXPECT_NE(ReadAll(dir + "/err").find("none.yaml"), std::string::npos) << ReadAll(dir + "/err");
 }
 
 TEST(MpiLaunch, TheExecutableLoadsNoMpiLibrary) {
