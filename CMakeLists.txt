@@ -104,8 +104,8 @@ endif()
 # position-independent), muparser from tools/build_muparser.sh (Debian has no archive of it),
 # and, in executables only (Debian's archives are not position-independent, the Python module
 # keeps the shared libraries), yaml-cpp, nettle and SuiteSparse's KLU. With every C++ library
-# static, the wiresim executable takes the C++ runtime statically too (below) and loads only
-# libc and libm.
+# static, the wiresim executable takes the C++ runtime statically too and, where it can, libc
+# and libm as well (static-pie, below).
 option(WIRESIM_STATIC_DEPS "Link SUNDIALS, muparser, yaml-cpp and nettle from archives" ON)
 if(WIRESIM_STATIC_DEPS)
   find_library(WIRESIM_YAML_CPP_ARCHIVE NAMES libyaml-cpp.a)
