@@ -84,9 +84,9 @@ TEST(MpiLaunch, TheStaticExecutableKeepsRandomizationAndItsUnwindIndex) {
   EXPECT_FALSE(h.Has(kInterp));
   // An error, thrown and caught, is still reported.
   const std::string dir = TempDir();
-  EXPECT_EQ(Shell("'" + std::string(WIRESIM_BINARY) + "' check '" + dir + "/none.yaml' 2> '" + dir +
-                  "/err'"),
-            2);
+  const std::string check =
+      std::string("'") + WIRESIM_BINARY + "' check '" + dir + "/none.yaml' 2> '" + dir + "/err'";
+  EXPECT_EQ(Shell(check), 2);
   EXPECT_NE(ReadAll(dir + "/err").find("none.yaml"), std::string::npos) << ReadAll(dir + "/err");
 }
 
@@ -178,7 +178,7 @@ TEST(MpiLaunch, RanksEndedBySigtermLeaveASummaryThatResumeCompletes) {
   Write(dir, "s.yaml",
         "wiresim_sweep: 1\ndiagram: osc.yaml\ngrid: {w: " + grid +
             "]}\nmetrics: {peak: max_abs(scope.y)}\n");
-  const std::string wiresim = "'" + std::string(WIRESIM_BINARY) + "'";
+  const std::string wiresim = std::string("'") + WIRESIM_BINARY + "'";
   const std::string root = ::getuid() == 0 ? " --allow-run-as-root" : "";
   // SIGTERM to mpirun's children (the ranks) once rank 0 has written a few rows. mpirun then
   // waits odls_base_sigkill_timeout (1 s) twice before it ends; 0 here, for a fast test.

@@ -54,7 +54,8 @@ const WiresimMpiOps* LoadMpiModule() {
         "mpirun started several copies of wiresim, but its MPI module " + path +
         (why ? " cannot be loaded (" + std::string(why) + ")" : " is not this wiresim's") +
         "; each copy would run the whole sweep into the same directory. Rebuild wiresim "
-        "(target wiresim-mpi), or run shards (--shard I/N) and wiresim sweep-merge");
+        "(CMake targets wiresim_mpi and wiresim_mpi_executable), or run shards (--shard I/N) and "
+        "wiresim sweep-merge");
   return ops;
 }
 
