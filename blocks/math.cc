@@ -147,13 +147,18 @@ class Sum : public Block {
 
   void CalcOutputs(Context& ctx) const override {
     std::span<double> y = ctx.output(0);
-    if (y.size() == 1) {  // scalars: the same sums, without a broadcast test per element
-      double sum = 0;
-      for (size_t j = 0; j < sign_.size(); ++j)
-        sum += sign_[j] * ctx.input_scalar(static_cast<int>(j));
-      y[0] = sum;
-      return;
-    }
+    if (y.size() != 1) return SumVectors(ctx, y);
+    // Scalars: the same sums, without a broadcast test per element. The vector loop is out of
+    // line so that this path saves no registers (callgrind, o1-style loop: 50 -> ~20
+    // instructions a call).
+    double sum = 0;
+    for (size_t j = 0; j < sign_.size(); ++j)
+      sum += sign_[j] * ctx.input_scalar(static_cast<int>(j));
+    y[0] = sum;
+  }
+
+ private:
+  [[gnu::noinline]] void SumVectors(Context& ctx, std::span<double> y) const {
     for (size_t i = 0; i < y.size(); ++i) y[i] = 0;
     for (size_t j = 0; j < sign_.size(); ++j) {
       std::span<const double> u = ctx.input(static_cast<int>(j));
@@ -161,7 +166,6 @@ class Sum : public Block {
     }
   }
 
- private:
   std::vector<double> sign_;
 };
 
