@@ -603,14 +603,23 @@ class Simulator::Impl {
     run.time = t;
     run.x = x;
     ev_.CalcOutputsForDerivatives();  // only what the derivatives read
-    xdot[n_ - 1] = 0;  // the dummy state, when there is one
+    xdot[n_ - 1] = 0;                 // the dummy state, when there is one
     ev_.CalcDerivatives(xdot);
-    for (int i = 0; i < cd_.num_states; ++i)
-      if (!std::isfinite(xdot[i]))
-        throw NonFiniteDerivative(t, DescribeState(i) + ": its derivative is " +
-                                         FormatDouble(xdot[i]) +
-                                         " (a finite-time blow-up, or an input out of a "
-                                         "block's domain?)");
+    // v * 0 is 0 for a finite v and NaN for an infinite or NaN one, so the sum is NaN exactly
+    // when some derivative is not finite: a test per evaluation without a branch per state,
+    // and the message built out of line.
+    const int n = cd_.num_states;
+    double probe = 0;
+    for (int i = 0; i < n; ++i) probe += xdot[i] * 0.0;
+    if (std::isnan(probe)) ThrowNonFiniteDerivative(t, xdot);
+  }
+
+  [[gnu::noinline, noreturn]] void ThrowNonFiniteDerivative(double t, const double* xdot) const {
+    int i = 0;
+    while (std::isfinite(xdot[i])) ++i;
+    throw NonFiniteDerivative(t, DescribeState(i) + ": its derivative is " + FormatDouble(xdot[i]) +
+                                     " (a finite-time blow-up, or an input out of a "
+                                     "block's domain?)");
   }
 
   // The ZC functions at (t, x), modes frozen.

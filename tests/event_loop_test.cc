@@ -234,5 +234,36 @@ connections:
   }
 }
 
+// The test of the derivatives is one sum (v * 0 is NaN exactly for a non-finite v): an
+// infinite derivative of a state that is not the first is still found and named.
+TEST(EventLoop, InfiniteDerivativeOfALaterStateIsNamed) {
+  std::string dir = testing::TempDir();
+  std::string path = dir + "/inf.yaml";
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(R"yaml(wiresim: 1
+blocks:
+  t: {type: Clock}
+  one: {type: Constant, value: 1}
+  a: {type: Integrator}
+  f: {type: Fcn, expr: "exp(1000 * u)"}
+  plant: {type: Integrator}
+  scope: {type: Scope, inputs: [x, y]}
+connections:
+  - one -> a
+  - t -> f
+  - f -> plant
+  - plant -> scope.x
+  - a -> scope.y
+)yaml",
+             f);
+  std::fclose(f);
+  auto r = testing::RunCli("run '" + path + "' -o '" + dir + "/out'");
+  EXPECT_EQ(r.exit_status, 1);
+  // exp(1000 t) overflows at t = ln(DBL_MAX) / 1000 = 0.7097...
+  EXPECT_NE(r.err.find("failed at t = 0.709"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("block 'plant': state 'x': its derivative is inf"), std::string::npos)
+      << r.err;
+}
+
 }  // namespace
 }  // namespace wiresim
