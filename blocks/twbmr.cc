@@ -61,6 +61,14 @@ class Twbmr : public Block {
     for (int i = 0; i < 4; ++i) initial_[i] = init[i];
     beta_ = 2 * Mw_ + 2 * Iw_ / (r_ * r_) + Mp_;
     J_ = Ip_ + Mp_ * l_ * l_;
+    // The coefficients of CalcDerivatives, computed once: the same expressions, so the same
+    // doubles as when they were computed in every evaluation (six divisions fewer a call).
+    back_emf_x_ = 2 * ke_ * km_ / (R_ * r_ * r_);
+    volt_x_ = 2 * km_ / (R_ * r_);
+    back_emf_theta_ = 2 * ke_ * km_ / (R_ * r_);
+    volt_theta_ = 2 * km_ / R_;
+    mpl_ = Mp_ * l_;
+    mpgl_ = Mp_ * g_ * l_;
     // The determinant beta*J - (Mp*l*cos)^2 is smallest at cos = +-1, where it is the paper's
     // alpha = Ip*beta + 2*Mp*l^2*(Mw + Iw/r^2); it must stay positive for the pair to be
     // solvable at every angle. With Mp > 0 it is zero only when Ip, Mw and Iw all are (then,
@@ -95,12 +103,10 @@ class Twbmr : public Block {
     const double xd = x[1], th = x[2], thd = x[3];
     const double Va = ctx.input_scalar(0), F = ctx.input_scalar(1);
     const double s = std::sin(th), c = std::cos(th);
-    const double m = Mp_ * l_ * c;  // the coupling coefficient, Mp*l*cos(theta)
+    const double m = mpl_ * c;  // the coupling coefficient, Mp*l*cos(theta)
     // Right-hand sides of the two rows above.
-    const double f1 = -(2 * ke_ * km_ / (R_ * r_ * r_)) * xd + (2 * km_ / (R_ * r_)) * Va -
-                      Mp_ * l_ * thd * thd * s - F;
-    const double f2 =
-        (2 * ke_ * km_ / (R_ * r_)) * xd - (2 * km_ / R_) * Va + Mp_ * g_ * l_ * s + F * Z_ * c;
+    const double f1 = -back_emf_x_ * xd + volt_x_ * Va - mpl_ * thd * thd * s - F;
+    const double f2 = back_emf_theta_ * xd - volt_theta_ * Va + mpgl_ * s + F * Z_ * c;
     // [beta -m; -m J] [xdd; thdd] = [f1; f2], by Cramer's rule.
     const double det = beta_ * J_ - m * m;
     std::span<double> dx = ctx.derivatives();
@@ -124,6 +130,8 @@ class Twbmr : public Block {
 
   const double Mp_, Mw_, Ip_, Iw_, l_, r_, km_, ke_, R_, g_, Z_;
   double beta_ = 0, J_ = 0;
+  // 2 ke km / (R r^2), 2 km / (R r), 2 ke km / (R r), 2 km / R, Mp l, Mp g l.
+  double back_emf_x_ = 0, volt_x_ = 0, back_emf_theta_ = 0, volt_theta_ = 0, mpl_ = 0, mpgl_ = 0;
   double initial_[4] = {0, 0, 0, 0};
 };
 
