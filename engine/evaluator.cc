@@ -95,8 +95,13 @@ void Evaluator::BuildHookLists() {
         {block, &contexts_[b], b, block->has_hook(Block::kUpdateModesHook), info.rate_index >= 0});
   }
   modes_alone_ = cd_.loops.empty() && discrete_blocks_.empty() && completing_blocks_.empty();
-  for (const MajorCall& call : major_calls_)
-    if (call.modes && !call.block->inputs().empty()) modes_alone_ = false;
+  modal_calls_.clear();
+  for (size_t k = 0; k < major_calls_.size(); ++k) {
+    const MajorCall& call = major_calls_[k];
+    if (!call.modes) continue;
+    modal_calls_.push_back(k);
+    if (!call.block->inputs().empty()) modes_alone_ = false;
+  }
 }
 
 // Blocks whose outputs the derivatives may read, directly or through other blocks: every
@@ -239,10 +244,9 @@ bool Evaluator::UpdateModesMajor() {
   if (!modes_alone_ || run_.event) return CalcOutputsMajor();
   run_.major = true;
   size_t first = major_calls_.size();  // the first block whose mode changed
-  for (size_t k = 0; k < major_calls_.size(); ++k) {
+  for (size_t k : modal_calls_) {
     const MajorCall& call = major_calls_[k];
-    if (call.modes && UpdateModesOf(call.index, *call.block) && first == major_calls_.size())
-      first = k;
+    if (UpdateModesOf(call.index, *call.block) && first == major_calls_.size()) first = k;
   }
   if (first == major_calls_.size() && !run_.stop_requested) {
     run_.major = false;

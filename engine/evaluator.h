@@ -142,7 +142,8 @@ class Evaluator {
     bool discrete;
   };
   std::vector<MajorCall> major_calls_;
-  bool modes_alone_ = false;  // UpdateModesMajor may update the modes without the outputs
+  bool modes_alone_ = false;         // UpdateModesMajor may update the modes without the outputs
+  std::vector<size_t> modal_calls_;  // the entries of major_calls_ with modes, in order
   std::vector<int> completing_blocks_, time_event_blocks_;
   long loop_iterations_ = 0;
   bool keep_mode_changes_ = false;

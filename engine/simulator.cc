@@ -551,10 +551,12 @@ class Simulator::Impl {
   // the singularity without failing. Fail when the state is no longer finite, or when time
   // stops advancing.
   void CheckProgress(double t_before, double t_after, const double* x) {
-    for (int i = 0; i < cd_.num_states; ++i)
-      if (!std::isfinite(x[i]))
-        throw SimulationError(
-            t_after, DescribeState(i) + " is " + FormatDouble(x[i]) + " (a finite-time blow-up?)");
+    if (!AllFinite(x, cd_.num_states)) {
+      int i = 0;
+      while (std::isfinite(x[i])) ++i;
+      throw SimulationError(
+          t_after, DescribeState(i) + " is " + FormatDouble(x[i]) + " (a finite-time blow-up?)");
+    }
     if (t_after - t_before <= 4 * TimeTolerance(t_after)) {
       if (++stalled_steps_ > 1000 && stepper_->recent_failure())
         std::rethrow_exception(stepper_->recent_failure());
@@ -605,13 +607,16 @@ class Simulator::Impl {
     ev_.CalcOutputsForDerivatives();  // only what the derivatives read
     xdot[n_ - 1] = 0;                 // the dummy state, when there is one
     ev_.CalcDerivatives(xdot);
-    // v * 0 is 0 for a finite v and NaN for an infinite or NaN one, so the sum is NaN exactly
-    // when some derivative is not finite: a test per evaluation without a branch per state,
-    // and the message built out of line.
-    const int n = cd_.num_states;
+    // One test per evaluation (AllFinite), the message built out of line.
+    if (!AllFinite(xdot, cd_.num_states)) ThrowNonFiniteDerivative(t, xdot);
+  }
+
+  // v * 0 is 0 for a finite v and NaN for an infinite or NaN one, so the sum is NaN exactly
+  // when some v is not finite: one test, without a branch per value.
+  static bool AllFinite(const double* v, int n) {
     double probe = 0;
-    for (int i = 0; i < n; ++i) probe += xdot[i] * 0.0;
-    if (std::isnan(probe)) ThrowNonFiniteDerivative(t, xdot);
+    for (int i = 0; i < n; ++i) probe += v[i] * 0.0;
+    return !std::isnan(probe);
   }
 
   [[gnu::noinline, noreturn]] void ThrowNonFiniteDerivative(double t, const double* xdot) const {
