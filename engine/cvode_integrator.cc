@@ -139,10 +139,7 @@ CvodeIntegrator::~CvodeIntegrator() {
 }
 
 void CvodeIntegrator::Reset(double t, const double* x) {
-  if (initialized_) {
-    steps_total_ += Steps();
-    rhs_total_ += Rhs();
-  }
+  if (initialized_) steps_total_ += Steps();
   double* y = N_VGetArrayPointer(y_);
   for (int i = 0; i < n_; ++i) y[i] = x[i];
   Check(CVodeReInit(mem_, t, y_), "CVodeReInit");
@@ -187,13 +184,6 @@ long CvodeIntegrator::Steps() const {
   return n;
 }
 
-long CvodeIntegrator::Rhs() const {
-  long n = 0, nls = 0;
-  CVodeGetNumRhsEvals(mem_, &n);
-  CVodeGetNumLinRhsEvals(mem_, &nls);  // finite-difference Jacobian columns
-  return n + nls;
-}
-
 std::string CvodeIntegrator::TakeLastMessage() {
   std::string m = last_message_.empty() ? "" : " (CVODE: " + last_message_ + ")";
   last_message_.clear();
@@ -209,6 +199,7 @@ void CvodeIntegrator::ErrorHandler(int error_code, const char* /*module*/, const
 
 int CvodeIntegrator::RhsTrampoline(sunrealtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* self = static_cast<CvodeIntegrator*>(user);
+  ++self->rhs_calls_;
   return self->f_(self->f_user_, t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
 }
 

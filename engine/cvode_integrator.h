@@ -48,9 +48,12 @@ class CvodeIntegrator {
   // error handler is routed here, so nothing of its raw banner reaches stderr.
   std::string TakeLastMessage();
 
-  // Totals over every Reset (CVodeReInit resets CVODE's own counters).
+  // Totals over every Reset (CVodeReInit resets CVODE's own counters). The right-hand sides
+  // are counted as they are called, not from CVODE's counters: CVodeReInit zeroes its count of
+  // f but not the linear solver's count of difference-quotient columns (zeroed only at the next
+  // CVode call), so a sum of the two over Resets counted those columns twice after a final one.
   long steps() const { return steps_total_ + Steps(); }
-  long rhs_evaluations() const { return rhs_total_ + Rhs() + JacobianRhs(); }
+  long rhs_evaluations() const { return rhs_calls_ + JacobianRhs(); }
   // The linear solver in use (auto resolved), and for sparse the number of right-hand sides
   // per Jacobian (its column groups); 0 for dense and band.
   LinearSolverKind linear_solver() const { return linear_solver_; }
@@ -64,7 +67,6 @@ class CvodeIntegrator {
                             N_Vector tmp1, N_Vector tmp2, N_Vector tmp3);
   void MakeContextAndVectors();
   long Steps() const;
-  long Rhs() const;
   static int RhsTrampoline(sunrealtype t, N_Vector y, N_Vector ydot, void* user);
   static int RootTrampoline(sunrealtype t, N_Vector y, sunrealtype* gout, void* user);
   static void ErrorHandler(int error_code, const char* module, const char* function, char* msg,
@@ -83,7 +85,8 @@ class CvodeIntegrator {
   std::unique_ptr<ColoredJacobian> colored_;  // sparse only: fills the KLU matrix
   void* mem_ = nullptr;
   bool initialized_ = false;
-  long steps_total_ = 0, rhs_total_ = 0;
+  long steps_total_ = 0;
+  long rhs_calls_ = 0;  // calls of RhsTrampoline (CVODE's f, the Jacobian's columns too)
   std::string last_message_;
 };
 

@@ -322,7 +322,9 @@ TEST(SparseJacobian, SparseRingMatchesTheMatrixExponentialAndDense) {
     EXPECT_NEAR(s.At("c", t), x(n - 1), 1e-5) << t;
     for (const char* c : {"a", "b", "c"}) EXPECT_NEAR(s.At(c, t), d.At(c, t), 1e-6) << c << t;
   }
-  EXPECT_LT(sparse.rhs_evaluations * 2, dense.rhs_evaluations);  // 108 vs 264 measured
+  // 108 vs 184 measured (264 was counted before the count of f became its calls: CVodeReInit
+  // left the dense Jacobian's columns of the last segment in CVODE's counter, counted twice).
+  EXPECT_LT(sparse.rhs_evaluations * 3, dense.rhs_evaluations * 2);
 }
 
 // 150 scrambled loops, 300 states: auto takes sparse (no band); a and b of every loop follow
