@@ -13,13 +13,14 @@ the whole process's user + system CPU time and its peak RSS (from wait4). For ex
   bench/compile_bench.py -- /tmp/compile_bench_before -- build/compile_bench
   bench/compile_bench.py --runs 5 -- build/compile_bench -- build/wiresim check
 """
-import argparse
 import os
 import re
 import statistics
 import subprocess
 import sys
 import tempfile
+
+import two_commands
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -56,20 +57,13 @@ def summary(name, cmd, rows):
 
 
 def main():
-    argv = sys.argv[1:]
-    if argv.count("--") != 2:
-        sys.exit(__doc__)
-    first = argv.index("--")
-    second = argv.index("--", first + 1)
-    p = argparse.ArgumentParser()
-    p.add_argument("--runs", type=int, default=11)
-    p.add_argument("--kind", default="gain")
-    p.add_argument("--blocks", type=int, default=100000)
-    p.add_argument("--file")
-    args = p.parse_args(argv[:first])
-    a, b = argv[first + 1:second], argv[second + 1:]
-    if not a or not b:
-        sys.exit(__doc__)
+    def options(p):
+        p.add_argument("--runs", type=int, default=11)
+        p.add_argument("--kind", default="gain")
+        p.add_argument("--blocks", type=int, default=100000)
+        p.add_argument("--file")
+
+    args, a, b = two_commands.parse(sys.argv[1:], __doc__, options)
     with tempfile.TemporaryDirectory() as tmp:
         path = args.file
         if path is None:

@@ -8,11 +8,12 @@ For the TWBMR loop: the hand-written program on Debian's stock CVODE against `wi
   bench/whole_process.py -- build/hand_twbmr_loop_stock out/hand -- \
       build/wiresim run -q bench/twbmr_pid_loop.yaml -o out/engine
 """
-import argparse
 import os
 import statistics
 import subprocess
 import sys
+
+import two_commands
 
 
 def cpu_seconds(cmd):
@@ -25,15 +26,8 @@ def cpu_seconds(cmd):
 
 
 def main():
-    argv = sys.argv[1:]
-    if argv.count("--") != 2:
-        sys.exit(__doc__)
-    first = argv.index("--")
-    second = argv.index("--", first + 1)
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--runs", type=int, default=40)
-    args = parser.parse_args(argv[:first])
-    a, b = argv[first + 1:second], argv[second + 1:]
+    args, a, b = two_commands.parse(
+        sys.argv[1:], __doc__, lambda p: p.add_argument("--runs", type=int, default=40))
     for cmd in (a, b):  # the output directories must exist; warm the page cache
         for word in cmd:
             if word.startswith("out/"):

@@ -210,9 +210,7 @@ TEST(EventLoop, InterruptIsHonouredInsideAStepSpanningMillionsOfRows) {
 // banner does not reach stderr.
 TEST(EventLoop, NonFiniteDerivativeNamesTheBlockAndTheState) {
   std::string dir = testing::TempDir();
-  std::string path = dir + "/nan.yaml";
-  FILE* f = std::fopen(path.c_str(), "w");
-  std::fputs(R"yaml(wiresim: 1
+  const std::string path = testing::Write(dir, "nan.yaml", R"yaml(wiresim: 1
 blocks:
   t: {type: Clock}
   f: {type: Fcn, expr: "sqrt(1 - u)"}
@@ -222,9 +220,7 @@ connections:
   - t -> f
   - f -> plant
   - plant -> scope.x
-)yaml",
-             f);
-  std::fclose(f);
+)yaml");
   for (const char* solver : {"bdf", "rk4"}) {
     auto r = testing::RunCli("run '" + path + "' -o '" + dir + "/out' --solver " + solver);
     EXPECT_EQ(r.exit_status, 1) << solver;
@@ -238,9 +234,7 @@ connections:
 // infinite derivative of a state that is not the first is still found and named.
 TEST(EventLoop, InfiniteDerivativeOfALaterStateIsNamed) {
   std::string dir = testing::TempDir();
-  std::string path = dir + "/inf.yaml";
-  FILE* f = std::fopen(path.c_str(), "w");
-  std::fputs(R"yaml(wiresim: 1
+  const std::string path = testing::Write(dir, "inf.yaml", R"yaml(wiresim: 1
 blocks:
   t: {type: Clock}
   one: {type: Constant, value: 1}
@@ -254,9 +248,7 @@ connections:
   - f -> plant
   - plant -> scope.x
   - a -> scope.y
-)yaml",
-             f);
-  std::fclose(f);
+)yaml");
   auto r = testing::RunCli("run '" + path + "' -o '" + dir + "/out'");
   EXPECT_EQ(r.exit_status, 1);
   // exp(1000 t) overflows at t = ln(DBL_MAX) / 1000 = 0.7097...
