@@ -633,6 +633,10 @@ BlockTypeInfo IntegratorInfo() {
 // Parallel form on the error e at `in`, two states: the integrator z_i (z_i' = I e, starting at
 // `initial`) and the derivative filter z_d (z_d' = N (D e - z_d), starting at 0, so the
 // derivative term N (D e - z_d) is D N s/(s+N) e). Unclamped output v = P e + z_i + N(D e - z_d).
+// With I = 0 and `initial` = 0 the integrator would stay 0 for ever: the block has the filter's
+// state alone (an unused state would still enter the solver's error norm and Jacobian, and
+// change its steps). So I crossing 0 changes the number of states: a sweep re-binds a new
+// non-zero I in place and compiles the run anew when I becomes or leaves 0 (SameStructure).
 // With finite limits the output is v clamped to [lower, upper], and the integrator stops while
 // the output is saturated and I e would drive it further in (clamping anti-windup). The
 // saturation (none, upper, lower) and the stop are modes frozen between major steps. With
@@ -658,6 +662,8 @@ class Pid : public Block {
         lower_(p.Scalar("lower")) {
     if (!(n_ > 0))
       throw ParamError("N", "the filter coefficient N must be positive, got " + Fmt(n_));
+    has_integrator_ = i_ != 0 || initial_ != 0;
+    filter_ = has_integrator_ ? 1 : 0;
     limited_ = std::isfinite(upper_) || std::isfinite(lower_);
     locate_ = limited_ && p.Bool("zero_crossing");
     if (!std::isfinite(b_)) throw ParamError("b", "must be finite");
@@ -671,7 +677,11 @@ class Pid : public Block {
   }
 
   void Setup() override {
-    DeclareContinuousStates(2, {"integrator", "filter"});
+    if (has_integrator_) {
+      DeclareContinuousStates(2, {"integrator", "filter"});
+    } else {
+      DeclareContinuousStates(1, {"filter"});
+    }
     if (locate_) DeclareZeroCrossings(3);
     // Without limits there is no mode: the engine need not call UpdateModes.
     if (!limited_) SetHooks(hooks() & ~kUpdateModesHook);
@@ -679,8 +689,8 @@ class Pid : public Block {
 
   void Start(Context& ctx) const override {
     std::span<double> x = ctx.mutable_state();
-    x[0] = initial_;
-    x[1] = 0;
+    if (has_integrator_) x[0] = initial_;
+    x[filter_] = 0;
     ctx.data<Run>() = Run{};
   }
 
@@ -702,19 +712,8 @@ class Pid : public Block {
   void CalcDerivatives(Context& ctx) const override {
     std::span<const double> x = ctx.state();
     std::span<double> xdot = ctx.derivatives();
-    const double ie = i_ * IntegralError(ctx);
-    const Run& r = ctx.data<Run>();
-    // Never a function of the state's value, only of the modes (see Integrator): located, the
-    // integrator is stopped until the release is located; else it follows I e as soon as that
-    // turns inwards.
-    if (!r.stopped) {
-      xdot[0] = ie;
-    } else if (locate_) {
-      xdot[0] = 0;
-    } else {
-      xdot[0] = r.saturation == Saturation::kUpper ? std::min(ie, 0.0) : std::max(ie, 0.0);
-    }
-    xdot[1] = n_ * (d_ * (c_ * ctx.input_scalar(0) - Measured(ctx)) - x[1]);
+    if (has_integrator_) xdot[0] = IntegratorDerivative(ctx);
+    xdot[filter_] = n_ * (d_ * (c_ * ctx.input_scalar(0) - Measured(ctx)) - x[filter_]);
   }
 
   void CalcZeroCrossings(Context& ctx, std::span<double> g) const override {
@@ -789,6 +788,17 @@ class Pid : public Block {
     double crossed_at = std::nan("");  // time of the last located crossing
   };
 
+  // z_i'. Never a function of the state's value, only of the modes (see Integrator): located,
+  // the integrator is stopped until the release is located; else it follows I e as soon as that
+  // turns inwards.
+  double IntegratorDerivative(const Context& ctx) const {
+    const double ie = i_ * IntegralError(ctx);
+    const Run& r = ctx.data<Run>();
+    if (!r.stopped) return ie;
+    if (locate_) return 0;
+    return r.saturation == Saturation::kUpper ? std::min(ie, 0.0) : std::max(ie, 0.0);
+  }
+
   bool StopFor(Saturation s, double ie) const {
     return (s == Saturation::kUpper && ie >= 0) || (s == Saturation::kLower && ie <= 0);
   }
@@ -804,13 +814,16 @@ class Pid : public Block {
     std::span<const double> x = ctx.state();
     const double ref = reads_ref_ ? ctx.input_scalar(0) : 0;
     const double y = reads_y_ ? ctx.input_scalar(1) : 0;
-    return p_ * (b_ * ref - y) + x[0] + n_ * (d_ * (c_ * ref - y) - x[1]);
+    const double integral = has_integrator_ ? x[0] : 0;
+    return p_ * (b_ * ref - y) + integral + n_ * (d_ * (c_ * ref - y) - x[filter_]);
   }
 
   const bool two_dof_;
   const double b_, c_;
   bool reads_ref_ = true, reads_y_ = false;
   double p_, i_, d_, n_, initial_, upper_, lower_;
+  bool has_integrator_ = true;  // I != 0 or initial != 0: state 0 is z_i
+  int filter_ = 1;              // the index of z_d among the block's states
   bool limited_ = false;
   bool locate_ = false;
 };
@@ -852,7 +865,9 @@ BlockTypeInfo PidInfo() {
            "(Simulink's default). With a finite `upper` or `lower` the output is clamped to the "
            "limits, and while it is saturated and the error would drive it further in, the "
            "integrator stops (clamping anti-windup); with zero_crossing the saturation and the "
-           "stop are modes changed at located crossings of the unclamped output and of I*e.",
+           "stop are modes changed at located crossings of the unclamped output and of I*e. "
+           "States: `integrator` and `filter`; with I = 0 and `initial` = 0 the filter's alone "
+           "(so a sweep of I compiles a run anew where I becomes or leaves 0).",
        .params = PidParams(/*two_dof=*/false),
        .inputs = {{.name = "in",
                    .width = "1",
@@ -873,7 +888,8 @@ BlockTypeInfo Pid2DofInfo() {
            "integrator stops while the output is saturated and I (ref - y) would drive it "
            "further). The setpoint weights shape the response to a reference step without "
            "changing the loop: c: 0 removes the derivative kick, b < 1 the proportional one. "
-           "With b = c = 1 it is PID on ref - y.",
+           "With b = c = 1 it is PID on ref - y. As PID, no integrator state when I = 0 and "
+           "`initial` = 0.",
        .params = PidParams(/*two_dof=*/true),
        .inputs = {{.name = "ref",
                    .width = "1",
