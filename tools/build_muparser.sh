@@ -19,17 +19,13 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 prefix="${1:-$root/.deps/muparser}"
 
-version="$(dpkg-query -W -f='${Version}' libmuparser-dev 2>/dev/null || true)"
-if [ -z "$version" ]; then
-  echo "build_muparser: libmuparser-dev is not installed (tools/install_deps.sh installs it)" >&2
-  exit 1
-fi
+. "$root/tools/debian_source.sh"
+version="$(installed_version build_muparser libmuparser-dev)"
 options=(
   -DCMAKE_BUILD_TYPE=Release
   -DCMAKE_POSITION_INDEPENDENT_CODE=ON
   -DCMAKE_INSTALL_LIBDIR=lib
   -DBUILD_SHARED_LIBS=OFF -DENABLE_OPENMP=OFF -DENABLE_SAMPLES=OFF -DENABLE_WIDE_CHAR=OFF
 )
-. "$root/tools/debian_source.sh"
 build_debian_source build_muparser muparser "$version" "$prefix" "static, no OpenMP" \
   "${options[@]}"

@@ -18,11 +18,8 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 prefix="${1:-$root/.deps/sundials}"
 
-version="$(dpkg-query -W -f='${Version}' libsundials-dev 2>/dev/null || true)"
-if [ -z "$version" ]; then
-  echo "build_sundials: libsundials-dev is not installed (tools/install_deps.sh installs it)" >&2
-  exit 1
-fi
+. "$root/tools/debian_source.sh"
+version="$(installed_version build_sundials libsundials-dev)"
 klu=OFF
 [ -f /usr/include/suitesparse/klu.h ] && klu=ON
 options=(
@@ -37,6 +34,5 @@ options=(
   -DENABLE_KLU="$klu" -DKLU_INCLUDE_DIR=/usr/include/suitesparse
   -DKLU_LIBRARY_DIR="/usr/lib/$(gcc -print-multiarch)"
 )
-. "$root/tools/debian_source.sh"
 build_debian_source build_sundials sundials "$version" "$prefix" "CVODE, Release, KLU $klu" \
   "${options[@]}"

@@ -4,6 +4,18 @@
 # call with the same ones does nothing. Adds deb-src entries to the apt sources if none is
 # configured (that part needs root).
 #
+# installed_version WHO DEV_PACKAGE: prints the installed version of DEV_PACKAGE (whose source
+# package is built), or exits 1 with a message when it is not installed.
+installed_version() {
+  local version
+  version="$(dpkg-query -W -f='${Version}' "$2" 2>/dev/null || true)"
+  if [ -z "$version" ]; then
+    echo "$1: $2 is not installed (tools/install_deps.sh installs it)" >&2
+    exit 1
+  fi
+  echo "$version"
+}
+
 # build_debian_source WHO PACKAGE VERSION PREFIX WHAT CMAKE_OPTION...
 #   WHO: the name messages start with; WHAT: what is built, for the message.
 build_debian_source() {
