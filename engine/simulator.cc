@@ -552,8 +552,7 @@ class Simulator::Impl {
   // stops advancing.
   void CheckProgress(double t_before, double t_after, const double* x) {
     if (!AllFinite(x, cd_.num_states)) {
-      int i = 0;
-      while (std::isfinite(x[i])) ++i;
+      const int i = FirstNonFinite(x);
       throw SimulationError(
           t_after, DescribeState(i) + " is " + FormatDouble(x[i]) + " (a finite-time blow-up?)");
     }
@@ -619,9 +618,15 @@ class Simulator::Impl {
     return !std::isnan(probe);
   }
 
-  [[gnu::noinline, noreturn]] void ThrowNonFiniteDerivative(double t, const double* xdot) const {
+  // The index of the first value that is not finite, where AllFinite said there is one.
+  static int FirstNonFinite(const double* v) {
     int i = 0;
-    while (std::isfinite(xdot[i])) ++i;
+    while (std::isfinite(v[i])) ++i;
+    return i;
+  }
+
+  [[gnu::noinline, noreturn]] void ThrowNonFiniteDerivative(double t, const double* xdot) const {
+    const int i = FirstNonFinite(xdot);
     throw NonFiniteDerivative(t, DescribeState(i) + ": its derivative is " + FormatDouble(xdot[i]) +
                                      " (a finite-time blow-up, or an input out of a "
                                      "block's domain?)");
