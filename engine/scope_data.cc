@@ -19,12 +19,11 @@ int ScopeData::Scope::FindColumn(const std::string& column) const {
   return -1;
 }
 
-std::vector<double> ScopeData::Scope::Column(int c) const {
-  std::vector<double> out;
-  const size_t n = columns.size();
-  out.reserve(rows());
-  for (size_t r = 0; r < rows(); ++r) out.push_back(values[r * n + static_cast<size_t>(c)]);
-  return out;
+std::span<const double> ScopeData::Scope::Column(int c, std::vector<double>* out) const {
+  const size_t n = columns.size(), count = rows();
+  out->resize(count);
+  for (size_t r = 0; r < count; ++r) (*out)[r] = values[r * n + static_cast<size_t>(c)];
+  return *out;
 }
 
 int ScopeData::AddScope(std::string name, std::vector<std::string> columns) {

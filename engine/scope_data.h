@@ -20,8 +20,8 @@ class ScopeData {
 
     size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
     int FindColumn(const std::string& column) const;  // -1 when absent
-    // Column `c` of every row.
-    std::vector<double> Column(int c) const;
+    // Column `c` of every row, into `out` (whose capacity a caller may keep from run to run).
+    std::span<const double> Column(int c, std::vector<double>* out) const;
   };
 
   // Returns the new scope's index.

@@ -84,6 +84,20 @@ void ReportFiles(const CompiledDiagram& cd, SweepWorker* worker, RunResult* r) {
   }
 }
 
+// The worker's Scope data, emptied, and its capture into them for `cd`: kept while the diagram
+// has not been compiled anew since (`compiles`), because re-bound blocks have the structure of
+// those they replaced (the same Scopes and columns); made anew otherwise.
+void ReadyCapture(const CompiledDiagram& cd, long compiles, SweepWorker& w) {
+  if (w.data && w.capture && w.captured == compiles) {
+    for (ScopeData::Scope& s : w.data->mutable_scopes()) s.values.clear();
+    w.capture->Rewind();
+    return;
+  }
+  w.data = std::make_unique<ScopeData>();
+  w.capture = std::make_unique<ScopeCapture>(cd, w.data.get());
+  w.captured = compiles;
+}
+
 bool Keeps(KeepPolicy keep, RunStatus status) {
   if (keep == KeepPolicy::kAll) return status != RunStatus::kInvalid;
   return keep == KeepPolicy::kFailed && status == RunStatus::kFailed;
@@ -148,6 +162,7 @@ RunResult SweepRunner::Run(long run, const volatile std::sig_atomic_t* interrupt
   r.run = run;
   const RunPoint point = MakeRunPoint(sweep_, run);
   SweepWorker own_worker;  // no worker: this run's own buffers, dropped at its end
+  SweepWorker& w = worker ? *worker : own_worker;
   std::unique_ptr<CompiledDiagram> own;
   CompiledDiagram* cd = nullptr;
   std::unique_ptr<Simulator> sim;
@@ -163,17 +178,7 @@ RunResult SweepRunner::Run(long run, const volatile std::sig_atomic_t* interrupt
       cd = own.get();
     }
     ReportFiles(*cd, worker, &r);
-    SweepWorker& w = worker ? *worker : own_worker;
-    const long compiles = worker ? worker->diagram->compiles() : 0;
-    if (w.data && w.capture && w.captured == compiles) {
-      // Re-bound blocks have the structure of those they replaced: the same Scopes and columns.
-      for (ScopeData::Scope& s : w.data->mutable_scopes()) s.values.clear();
-      w.capture->Rewind();
-    } else {
-      w.data = std::make_unique<ScopeData>();
-      w.capture = std::make_unique<ScopeCapture>(*cd, w.data.get());
-      w.captured = compiles;
-    }
+    ReadyCapture(*cd, worker ? worker->diagram->compiles() : 0, w);
     RunOptions ro;
     ro.record = false;
     ro.interrupt = interrupt;
@@ -208,7 +213,6 @@ RunResult SweepRunner::Run(long run, const volatile std::sig_atomic_t* interrupt
     r.steps = sim->stats().steps;
     r.message = e.what();
   }
-  SweepWorker& w = worker ? *worker : own_worker;
   ComputeMetrics(point, *w.data, &w, &r);
   if (Keeps(sweep_.keep, r.status)) {
     r.kept = std::move(w.data);
@@ -216,18 +220,6 @@ RunResult SweepRunner::Run(long run, const volatile std::sig_atomic_t* interrupt
   }
   return r;
 }
-
-namespace {
-
-// Column `c` of every row of `scope`, into `out` (its capacity kept from run to run).
-std::span<const double> CopyColumn(const ScopeData::Scope& scope, int c, std::vector<double>* out) {
-  const size_t n = scope.columns.size(), rows = scope.rows();
-  out->resize(rows);
-  for (size_t k = 0; k < rows; ++k) (*out)[k] = scope.values[k * n + static_cast<size_t>(c)];
-  return *out;
-}
-
-}  // namespace
 
 void SweepRunner::ComputeMetrics(const RunPoint& point, const ScopeData& data, SweepWorker* worker,
                                  RunResult* r) const {
@@ -247,8 +239,8 @@ void SweepRunner::ComputeMetrics(const RunPoint& point, const ScopeData& data, S
     } catch (const DiagramError&) {
       continue;
     }
-    r->metrics[k] = ComputeMetric(m.function, CopyColumn(*scope, 0, &worker->time),
-                                  CopyColumn(*scope, c, &worker->column), args);
+    r->metrics[k] = ComputeMetric(m.function, scope->Column(0, &worker->time),
+                                  scope->Column(c, &worker->column), args);
   }
 }
 
