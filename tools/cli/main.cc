@@ -13,6 +13,7 @@
 
 #include "engine/diagnostics.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/sweep_mpi.h"
 
 namespace {
 
@@ -51,17 +52,11 @@ int Guarded(Command command) {
 
 #ifdef WIRESIM_MPI_EXECUTABLE
 // This wiresim is linked fully static (CMakeLists.txt), and a static program cannot load the
-// MPI module. Under a launcher that started several ranks (the variables sweep_mpi.cc reads),
+// MPI module. Under a launcher that started several ranks (LaunchedRanks, sweep_mpi.cc),
 // it becomes wiresim-mpi, the same program linked dynamically, from its own directory, with
 // the same arguments and environment. Returns only when that cannot be run: then the error.
 int BecomeTheMpiExecutable(char** argv) {
-  int ranks = 1;
-  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
-    if (const char* v = std::getenv(var)) {
-      ranks = std::atoi(v);
-      break;
-    }
-  if (ranks <= 1) return 0;
+  if (wiresim::cli::LaunchedRanks() <= 1) return 0;
   std::error_code error;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
   const std::string path = (exe.parent_path() / WIRESIM_MPI_EXECUTABLE).string();

@@ -18,14 +18,13 @@
 
 namespace wiresim::cli {
 
-namespace {
-
-// The number of ranks mpirun (OpenMPI, MPICH/PMI, Slurm's srun) says it started, or 1.
 int LaunchedRanks() {
   for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
     if (const char* v = std::getenv(var)) return std::max(1, std::atoi(v));
   return 1;
 }
+
+namespace {
 
 const WiresimMpiOps* g_mpi = nullptr;  // the loaded module, once StartMpi found several ranks
 

@@ -22,6 +22,9 @@ struct MpiWorld {
   bool active() const { return size > 1; }
 };
 
+// The number of ranks mpirun (OpenMPI, MPICH/PMI, Slurm's srun) says it started, or 1.
+int LaunchedRanks();
+
 // Loads the MPI module and starts MPI when mpirun (or srun) started this process with more than
 // one rank; otherwise returns one rank and loads nothing. Throws std::runtime_error when several
 // ranks were started but there is no MPI module (they would all write DIR).
