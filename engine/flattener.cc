@@ -663,13 +663,14 @@ class Flattener {
     if (entity.leaf >= 0) {
       const Block& b = *out_->blocks[entity.leaf].block;
       const size_t count = is_source ? b.outputs().size() : b.inputs().size();
-      auto name = [&](size_t k) -> const std::string& {
-        return is_source ? b.outputs()[k].name : b.inputs()[k].name;
-      };
       if (e.port.empty() && count == 1) return {entity.leaf, 0};
-      for (size_t k = 0; k < count; ++k)
-        if (!e.port.empty() && name(k) == e.port) return {entity.leaf, static_cast<int>(k)};
-      for (size_t k = 0; k < count; ++k) names.push_back(name(k));
+      const int k = e.port.empty() ? -1 : is_source ? b.FindOutput(e.port) : b.FindInput(e.port);
+      if (k >= 0) return {entity.leaf, k};
+      if (is_source) {
+        for (const OutputPort& p : b.outputs()) names.push_back(p.name);
+      } else {
+        for (const InputPort& p : b.inputs()) names.push_back(p.name);
+      }
     } else {
       const auto& ports = is_source ? entity.ports.outputs : entity.ports.inputs;
       if (e.port.empty() && ports.size() == 1) return {ports[0].second, 0};
