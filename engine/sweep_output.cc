@@ -144,12 +144,15 @@ void SweepOutput::WriteDigests(const std::vector<std::string>& files) {
   WriteInputDigests(dir_, sweep_.path, all);
 }
 
+void SweepOutput::NoteRunFiles(const std::vector<std::string>& files) {
+  if (files.empty()) return;
+  const size_t known = inputs_.size() + extra_.size();
+  NoteFiles(files);
+  if (inputs_.size() + extra_.size() != known) WriteDigests(inputs_);
+}
+
 void SweepOutput::Add(const RunResult& r) {
-  if (!r.files_read.empty()) {
-    const size_t known = inputs_.size() + extra_.size();
-    NoteFiles(r.files_read);
-    if (inputs_.size() + extra_.size() != known) WriteDigests(inputs_);
-  }
+  NoteRunFiles(r.files_read);
   if (r.kept) r.kept->WriteCsv(Join(Join(dir_, "runs"), std::to_string(r.run)));
   Keep(r.run, {SummaryRow(sweep_, r), MessageRow(r)});
   WriteReady();
@@ -157,9 +160,7 @@ void SweepOutput::Add(const RunResult& r) {
 
 void SweepOutput::AddRows(long run, std::string summary, std::string message,
                           const std::vector<std::string>& files_read) {
-  const size_t known = inputs_.size() + extra_.size();
-  NoteFiles(files_read);
-  if (inputs_.size() + extra_.size() != known) WriteDigests(inputs_);
+  NoteRunFiles(files_read);
   Keep(run, {std::move(summary), std::move(message)});
   WriteReady();
 }

@@ -62,6 +62,8 @@ class SweepOutput {
   };
   void Keep(long run, Rows rows);
   void NoteFiles(const std::vector<std::string>& files);
+  // A run's files: noted, and inputs.sha256 written again when one is new (before its rows).
+  void NoteRunFiles(const std::vector<std::string>& files);
   void WriteReady();
   void WriteRows(const Rows& rows);
   void ReplaceOldSummary();  // flush, rename the .new files over the old ones
