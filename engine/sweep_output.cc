@@ -98,11 +98,16 @@ void SweepOutput::Begin() {
   WriteReady();
 }
 
-void SweepOutput::ReplaceOldSummary() {
+void SweepOutput::Flush() {
   summary_.flush();
   messages_.flush();
   if (!summary_ || !messages_)
     throw std::runtime_error("cannot write the summary in '" + dir_ + "'");
+  unflushed_ = false;
+}
+
+void SweepOutput::ReplaceOldSummary() {
+  Flush();
   // The messages first: killed between the two renames, the old summary keeps its messages.
   for (const char* name : {"messages.csv", "summary.csv"}) {
     std::error_code ec;
@@ -110,7 +115,6 @@ void SweepOutput::ReplaceOldSummary() {
     if (ec) throw std::runtime_error("cannot replace '" + Join(dir_, name) + "': " + ec.message());
   }
   replacing_ = false;
-  unflushed_ = false;
 }
 
 bool SweepOutput::Done(long run) const {
@@ -202,11 +206,7 @@ void SweepOutput::FlushIfDue() {
   const auto now = std::chrono::steady_clock::now();
   if (now - last_flush_ <= std::chrono::milliseconds(50)) return;
   last_flush_ = now;
-  unflushed_ = false;
-  summary_.flush();
-  messages_.flush();
-  if (!summary_ || !messages_)
-    throw std::runtime_error("cannot write the summary in '" + dir_ + "'");
+  Flush();
 }
 
 void SweepOutput::Finish() {

@@ -66,6 +66,7 @@ class SweepOutput {
   void NoteRunFiles(const std::vector<std::string>& files);
   void WriteReady();
   void WriteRows(const Rows& rows);
+  void Flush();              // both files, or throw
   void ReplaceOldSummary();  // flush, rename the .new files over the old ones
 
   const SweepFile& sweep_;
